@@ -78,11 +78,13 @@ def load_program(file: str, includes: Sequence[str]) -> Program:
     return Program.from_files([file, *includes])
 
 
-def load_reasoner(file: str, includes: Sequence[str], criterion: str) -> tuple[Program, Reasoner]:
+def load_reasoner(
+    file: str, includes: Sequence[str], criterion: str, grounding: str = "demand"
+) -> tuple[Program, Reasoner]:
     """Load, ground and check, or report the error and exit."""
     try:
         prog = load_program(file, includes)
-        return prog, Reasoner(prog, criterion)
+        return prog, Reasoner(prog, criterion, grounding=grounding)
     except DelpError as e:
         fail(e)
         raise  # unreachable: fail() exits
@@ -261,7 +263,7 @@ def _summary(answers) -> dict:
 @program_options
 def check(file, includes, criterion):
     """Parse, ground and check the program in FILE; print its counts."""
-    prog, r = load_reasoner(file, includes, criterion)
+    prog, r = load_reasoner(file, includes, criterion, grounding="full")
     gp = r.gp
     s = r.stats()
     rows = [
@@ -287,7 +289,7 @@ def check(file, includes, criterion):
 @program_options
 def ground_cmd(file, includes, criterion):
     """Print the relevant ground program of FILE (facts, strict rules, defeasible rules)."""
-    _, r = load_reasoner(file, includes, criterion)
+    _, r = load_reasoner(file, includes, criterion, grounding="full")
     click.echo(present.ground_program_text(r.gp), nl=False)
 
 

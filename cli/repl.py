@@ -791,7 +791,7 @@ def _criterion(s: Session, inp: Input, start: int) -> None:
 def _ground(s: Session, inp: Input, start: int) -> None:
     if _words(inp, start):
         raise UsageError("usage: :ground")
-    for line in present.ground_program_text(s.reasoner.gp).splitlines():
+    for line in present.ground_program_text(s.reasoner.full_ground()).splitlines():
         s.say(line)
 
 

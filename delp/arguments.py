@@ -58,20 +58,55 @@ class ArgumentBase:
         self._args: dict[int, tuple[Arg, ...]] = {}
         self._by_key: dict[tuple[frozenset[int], int], Arg] = {}
         self.all: list[Arg] = []
-        rules = gp.rules
         self._rules_for: dict[int, list[tuple[tuple[int, ...], int | None]]] = {}
-        for head, rids in gp.strict_by_head.items():
-            self._rules_for.setdefault(head, []).extend((rules[r].body, None) for r in rids)
-        for head, rids in gp.defeasible_by_head.items():
-            self._rules_for.setdefault(head, []).extend((rules[r].body, r) for r in rids)
-        base = closure.base
         # literals from which strict rules may lead to a literal whose complement is derivable too
-        f = gp.derivable
-        self._reaches_conflict = closure.strict_ancestors(l for l in f if gp.comp[l] in f)
+        self._reaches_conflict: set[int] = set()
+        self._lits_seen = 0
+        self._rules_seen = 0
         self._touches: dict[frozenset[int], bool] = {frozenset(): False}
         self._empty: Family = (frozenset(),)
+        base = closure.base
         self._leaf = lambda l: self._empty if l in base else ()
         self._settled = lambda l: l in base
+        self.sync()
+
+    def sync(self) -> None:
+        """Take in what the ground program gained since the last call (after `Closure.sync`).  Literals
+        already in the program keep their rules: growth adds rules only for new literals."""
+        gp, base, comp = self.gp, self.closure.base, self.gp.comp
+        der = gp.derivable
+        reach = self._reaches_conflict
+        todo: list[int] = []
+        for l in range(self._lits_seen, len(gp.literals)):
+            if l in der and comp[l] in der and l not in reach:
+                reach.add(l)
+                todo.append(l)
+        self._lits_seen = len(gp.literals)
+        rules = gp.rules
+        for r in rules[self._rules_seen :]:
+            if r.kind.value == "strict" and r.head in reach:
+                for b in r.body:
+                    if b not in base and b not in reach:
+                        reach.add(b)
+                        todo.append(b)
+        self._rules_seen = len(rules)
+        while todo:
+            l = todo.pop()
+            for rid in gp.strict_by_head.get(l, ()):
+                for b in rules[rid].body:
+                    if b not in base and b not in reach:
+                        reach.add(b)
+                        todo.append(b)
+
+    def _rules(self, l: int) -> list[tuple[tuple[int, ...], int | None]]:
+        got = self._rules_for.get(l)
+        if got is None:
+            gp = self.gp
+            rules = gp.rules
+            got = [(rules[r].body, None) for r in gp.strict_by_head.get(l, ())]
+            got.extend((rules[r].body, r) for r in gp.defeasible_by_head.get(l, ()))
+            self._rules_for[l] = got
+        return got
 
     def _accept(self, lit: int, rules: frozenset[int], tok: int | None = None, parts: tuple = ()) -> bool:
         """Is Π ∪ rules non-contradictory?  A contradiction needs a literal whose complement is derivable
@@ -97,14 +132,18 @@ class ArgumentBase:
             return got
         fam = solve(
             lit,
-            lambda l: self._rules_for.get(l, ()),
+            self._rules,
             self._leaf,
             self._families,
             self._accept,
             self.meter.add_candidates,
             self._settled,
         )
-        out = tuple(self._make(s, lit) for s in fam)
+        # canonical order (smallest first, then by the rules' canonical keys): independent of the order
+        # in which the program was grounded
+        rk = self.gp.rule_key
+        ordered = sorted(fam, key=lambda s: (len(s), sorted(rk(r) for r in s)))
+        out = tuple(self._make(s, lit) for s in ordered)
         self._args[lit] = out
         return out
 

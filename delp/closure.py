@@ -14,47 +14,74 @@ from .grounding import GroundProgram, GroundRule
 
 
 class Closure:
-    """Forward chaining over the ground strict rules, from a fixed base."""
+    """Forward chaining over the ground strict rules, from a fixed base (Π's facts, or nothing).
 
-    def __init__(self, gp: GroundProgram, base: Iterable[int]) -> None:
+    The ground program may grow (demand-driven grounding, `delp.demand`); `sync` takes in the rules and
+    facts added since the last call.  Growth never changes what is already derived: it only adds literals
+    whose strict derivation was not yet in the program."""
+
+    def __init__(self, gp: GroundProgram, base: Iterable[int] | None = None) -> None:
+        """``base``: the given literals; ``None`` means the program's facts (and those added later)."""
         self.gp = gp
         self.comp = gp.comp
-        rules = gp.rules
+        self._follow_facts = base is None
         self.why: dict[int, int | None] = {}  # literal -> strict rule that derived it in the base (None: given)
-        derived: set[int] = set()
-        agenda: list[tuple[int, int | None]] = [(b, None) for b in base]
-        remaining: dict[int, int] = {}
-        while agenda:
-            lit, rid = agenda.pop()
-            if lit in derived:
-                continue
-            derived.add(lit)
-            self.why[lit] = rid
-            for r in gp.strict_by_body.get(lit, ()):
-                left = remaining.get(r)
-                if left is None:
-                    left = len(rules[r].body)
-                left -= 1
-                remaining[r] = left
-                if left == 0:
-                    agenda.append((rules[r].head, r))
-        # strict rules with an empty body cannot exist (they are facts), so the base is complete.
-        self.base: frozenset[int] = frozenset(derived)
+        self.base: set[int] = set()
         # for each strict rule, how many body literals lie outside the base
         self.missing: dict[int, int] = {}
-        for r in gp.rules:
-            if r.kind.value == "strict":
-                m = sum(1 for b in r.body if b not in self.base)
-                if m:
-                    self.missing[r.id] = m
+        self._rules_seen = 0
+        self._facts_seen = 0
         self._cache: dict[tuple[frozenset[int], frozenset[int]], frozenset[int]] = {}
+        self._forward([] if base is None else [(b, None) for b in base])
+        self.sync()
+
+    def sync(self) -> None:
+        """Take in the facts and strict rules added to the ground program since the last call."""
+        gp = self.gp
+        base = self.base
+        agenda: list[tuple[int, int | None]] = []
+        if self._follow_facts:
+            agenda.extend((f, None) for f in gp.facts[self._facts_seen :])
+            self._facts_seen = len(gp.facts)
+        rules = gp.rules
+        for r in rules[self._rules_seen :]:
+            if r.kind.value != "strict":
+                continue
+            m = 0
+            for b in r.body:
+                if b not in base:
+                    m += 1
+            self.missing[r.id] = m
+            if m == 0:
+                agenda.append((r.head, r.id))
+        self._rules_seen = len(rules)
+        self._forward(agenda)
+
+    def _forward(self, agenda: list[tuple[int, int | None]]) -> None:
+        gp, base, why, missing = self.gp, self.base, self.why, self.missing
+        rules = gp.rules
+        agenda.reverse()
+        while agenda:
+            lit, rid = agenda.pop()
+            if lit in base:
+                continue
+            base.add(lit)
+            why[lit] = rid
+            for r in gp.strict_by_body.get(lit, ()):
+                left = missing.get(r)
+                if left is None:  # a rule not yet taken in by `sync`: counted there
+                    continue
+                left -= 1
+                missing[r] = left
+                if left == 0:
+                    agenda.append((rules[r].head, r))
 
     def contradiction(self) -> tuple[int, int] | None:
-        """A complementary pair in the base, if any (smallest literal id first)."""
-        for lit in sorted(self.base):
+        """A complementary pair in the base, if any (the first in canonical order; the atom first)."""
+        for lit in self.gp.sorted_literals(self.base):
             c = self.comp[lit]
-            if c in self.base and lit < c:
-                return (lit, c)
+            if c in self.base:
+                return (lit, c) if not self.gp.literals[lit].negated else (c, lit)
         return None
 
     def extend(self, lits: Iterable[int] = (), drules: Iterable[int] = ()) -> frozenset[int]:
@@ -91,7 +118,7 @@ class Closure:
             for r in gp.strict_by_body.get(lit, ()):
                 left = counts.get(r)
                 if left is None:
-                    left = missing.get(r, 0)
+                    left = missing[r]
                 left -= 1
                 counts[r] = left
                 if left == 0:

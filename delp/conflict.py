@@ -46,7 +46,7 @@ class Conflicts:
         return got
 
     def disagreeing(self, h: int) -> tuple[int, ...]:
-        """Every literal that disagrees with ``h`` (and is consistent with Π on its own), sorted."""
+        """Every literal that disagrees with ``h`` (and is consistent with Π on its own), in canonical order."""
         got = self._disagreeing.get(h)
         if got is not None:
             return got
@@ -60,7 +60,7 @@ class Conflicts:
                     if z not in base and z not in cons:
                         cands |= self.ancestors(z)
         out = []
-        for x in sorted(cands):
+        for x in gp.sorted_literals(cands):
             if x in base or comp[x] in base:
                 continue
             if not self.closure.is_consistent(self.closure.extend((x,))):
@@ -77,7 +77,7 @@ class Conflicts:
         if got is not None:
             return got
         out: list[tuple[Arg, Arg]] = []
-        for h in sorted(target.derived):
+        for h in self.gp.sorted_literals(target.derived):
             against = self.disagreeing(h)
             if not against:
                 continue

@@ -31,6 +31,9 @@ class Criterion(Protocol):
 
     def better(self, a: Arg, b: Arg) -> bool: ...
 
+    def sync(self) -> None:
+        """Take in what the ground program gained (demand-driven grounding)."""
+
 
 class GeneralizedSpecificity:
     name = "specificity"
@@ -40,13 +43,22 @@ class GeneralizedSpecificity:
         self.meter = meter
         self.strict_only = Closure(gp, ())  # Π_G: strict rules, empty base
         self._strict_rules_for: dict[int, list[tuple[tuple[int, ...], None]]] = {}
-        for head, rids in gp.strict_by_head.items():
-            self._strict_rules_for[head] = [(gp.rules[r].body, None) for r in rids]
         self._global: dict[int, Family] = {}  # families using Π_G only (valid where A plays no part)
         self._nt: dict[int, Family] = {}
         self._cache: dict[tuple[int, int], bool] = {}
         self._activates: dict[tuple[int, frozenset[int]], bool] = {}
         self.comparisons = 0
+
+    def sync(self) -> None:
+        """Take in what the ground program gained (demand-driven grounding)."""
+        self.strict_only.sync()
+
+    def _strict_rules(self, l: int) -> list[tuple[tuple[int, ...], None]]:
+        got = self._strict_rules_for.get(l)
+        if got is None:
+            gp = self.gp
+            got = self._strict_rules_for[l] = [(gp.rules[r].body, None) for r in gp.strict_by_head.get(l, ())]
+        return got
 
     # --- activation sets --------------------------------------------------------------------------
     def _leaf(self, l: int) -> Family:
@@ -85,7 +97,7 @@ class GeneralizedSpecificity:
             d_for.setdefault(r.head, []).append((r.body, None))
 
         def rules_for(l: int):
-            base = self._strict_rules_for.get(l, [])
+            base = self._strict_rules(l)
             extra = d_for.get(l)
             return base + extra if extra else base
 
@@ -179,6 +191,9 @@ class RulePriority:
         self.higher = higher
         self.meter = meter
         self._cache: dict[tuple[int, int], bool] = {}
+
+    def sync(self) -> None:
+        pass
 
     def _beats(self, xs: frozenset[int], ys: frozenset[int]) -> bool:
         rules = self.gp.rules

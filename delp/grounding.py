@@ -67,6 +67,8 @@ class GroundProgram:
     derivable: set[int] = field(default_factory=set)  # F: literals with a defeasible derivation
     universe: tuple[Const, ...] = ()
     signatures: frozenset[tuple[str, int]] = frozenset()
+    # canonical order keys, independent of the order of grounding (so of the queries asked before)
+    sort_keys: list[tuple] = field(default_factory=list)
 
     def intern(self, lit: Literal) -> int:
         i = self.index.get(lit)
@@ -76,6 +78,8 @@ class GroundProgram:
         c = lit.complement()
         self.literals.append(lit)
         self.literals.append(c)
+        self.sort_keys.append(lit.sort_key())
+        self.sort_keys.append(c.sort_key())
         self.index[lit] = i
         self.index[c] = i + 1
         self.comp.append(i + 1)
@@ -84,6 +88,20 @@ class GroundProgram:
 
     def lit(self, i: int) -> Literal:
         return self.literals[i]
+
+    def lit_key(self, i: int) -> tuple:
+        """A literal's place in the canonical order (predicate, arity, arguments, sign)."""
+        return self.sort_keys[i]
+
+    def rule_key(self, rid: int) -> tuple:
+        """A ground rule's place in the canonical order: the program rule it instantiates, then its head
+        and body literals in canonical order."""
+        r = self.rules[rid]
+        k = self.sort_keys
+        return (r.source_index, k[r.head], tuple(k[b] for b in r.body))
+
+    def sorted_literals(self, ids) -> list[int]:
+        return sorted(ids, key=self.sort_keys.__getitem__)
 
     @property
     def strict_rules(self) -> list[GroundRule]:
@@ -244,14 +262,19 @@ def _complete(plan: _Plan, binding: dict, universe: tuple[Const, ...]) -> Iterat
     yield from rec(0, binding)
 
 
-def ground(program: Program, max_rules: int = 2_000_000) -> GroundProgram:
-    """Instantiate ``program`` (see the module docstring).  Raises `BudgetExceeded` past ``max_rules``."""
+def ground(program: Program, max_rules: int = 2_000_000, strict_only: bool = False) -> GroundProgram:
+    """Instantiate ``program`` (see the module docstring).  Raises `BudgetExceeded` past ``max_rules``.
+
+    ``strict_only``: ground Π alone (facts and strict rules, over the whole program's constants), for
+    the check that Π is non-contradictory."""
     gp = GroundProgram()
     universe = herbrand_universe(program)
     gp.universe = universe
     gp.signatures = signatures(program)
     store = _Store()
-    plans = [_Plan(i, r) for i, r in enumerate(program.rules)]
+    plans = [
+        _Plan(i, r) for i, r in enumerate(program.rules) if not (strict_only and r.kind is RuleKind.DEFEASIBLE)
+    ]
     instances: list[tuple[_Plan, dict, Literal]] = []
     seen_rules: set = set()
     delta: dict[Key, set] = {}

@@ -9,6 +9,7 @@
 from __future__ import annotations
 
 import re
+import time
 from itertools import product
 from typing import Iterable
 
@@ -20,6 +21,7 @@ from .conflict import Conflicts
 from .criteria import CRITERIA, GeneralizedSpecificity, RulePriority, transitive_priorities
 from .dialectic import Dialectic, Mark, Node
 from .errors import BudgetExceeded, ContradictoryStrictPart, QueryError
+from .demand import DemandGrounder
 from .grounding import GroundProgram, GroundRule, ground
 from .program import Program
 from .syntax import BUILTIN_PREDICATES, parse_query
@@ -35,20 +37,48 @@ def natural_key(c: Const) -> tuple:
     return (1, tuple((0, int(p)) if p.isdigit() else (1, p) for p in parts if p != ""))
 
 
+GROUNDINGS = ("demand", "full")
+
+
 class Reasoner:
     """Answers DeLP queries about one program.  Grounds once; memoizes arguments, defeaters, comparisons."""
 
-    def __init__(self, program: Program, criterion: str = "specificity", budget: Budget | None = None) -> None:
+    def __init__(
+        self,
+        program: Program,
+        criterion: str = "specificity",
+        budget: Budget | None = None,
+        grounding: str = "demand",
+    ) -> None:
+        """``grounding``: ``"demand"`` (default) grounds, query by query, only what each query can reach
+        (`delp.demand`); ``"full"`` grounds the whole program at once (`delp.grounding`).  Both give the
+        same answers; ``"full"`` makes `gp` the whole ground program (for listing it)."""
         if criterion not in CRITERIA:
             raise QueryError(f"unknown comparison criterion {criterion!r}; choose one of: {', '.join(CRITERIA)}")
+        if grounding not in GROUNDINGS:
+            raise QueryError(f"unknown grounding {grounding!r}; choose one of: {', '.join(GROUNDINGS)}")
         self.program = program
         self.budget = budget or Budget()
         self.meter = Meter(self.budget)
-        self.gp: GroundProgram = ground(program, self.budget.max_ground_rules)
-        self.closure = Closure(self.gp, self.gp.facts)
-        clash = self.closure.contradiction()
-        if clash is not None:
-            raise ContradictoryStrictPart(self._explain_contradiction(*clash))
+        self.grounding = grounding
+        self._grounder: DemandGrounder | None = None
+        self._full: GroundProgram | None = None
+        if grounding == "full":
+            self.gp: GroundProgram = ground(program, self.budget.max_ground_rules)
+            self.closure = Closure(self.gp)
+            clash = self.closure.contradiction()
+            if clash is not None:
+                raise ContradictoryStrictPart(self._explain_contradiction(self.closure, *clash))
+        else:
+            # Π must be non-contradictory as a whole, whatever the queries reach
+            pi = ground(program, self.budget.max_ground_rules, strict_only=True)
+            pi_closure = Closure(pi)
+            clash = pi_closure.contradiction()
+            if clash is not None:
+                raise ContradictoryStrictPart(self._explain_contradiction(pi_closure, *clash))
+            self.gp = GroundProgram()
+            self._grounder = DemandGrounder(program, self.gp, self.budget.max_ground_rules)
+            self.closure = Closure(self.gp)
         self.args = ArgumentBase(self.gp, self.closure, self.meter)
         self.conflicts = Conflicts(self.gp, self.closure, self.args)
         if criterion == "specificity":
@@ -58,8 +88,28 @@ class Reasoner:
             self.criterion = RulePriority(self.gp, transitive_priorities(pairs), self.meter)
         self.criterion_name = criterion
         self.dialectic = Dialectic(self.args, self.conflicts, self.criterion, self.closure, self.meter)
+        self.ground_seconds = 0.0  # time spent in demand-driven grounding (statistics)
         self._public: dict[int, Argument] = {}
         self.universe = tuple(sorted(self.gp.universe, key=natural_key))
+
+    def _demand(self, lit: Literal) -> None:
+        """Ground what ``lit`` can reach (demand mode) and let every memo take it in."""
+        if self._grounder is None:
+            return
+        t = time.perf_counter()
+        if self._grounder.demand((lit,)):
+            self.closure.sync()
+            self.args.sync()
+            self.criterion.sync()
+        self.ground_seconds += time.perf_counter() - t
+
+    def full_ground(self) -> GroundProgram:
+        """The whole ground program (as `delp ground` lists it), whatever the grounding mode."""
+        if self._grounder is None:
+            return self.gp
+        if self._full is None:
+            self._full = ground(self.program, self.budget.max_ground_rules)
+        return self._full
 
     # --- language -------------------------------------------------------------------------------
     def in_language(self, lit: Literal) -> bool:
@@ -105,6 +155,7 @@ class Reasoner:
             self.meter.stop_query()
 
     def _answer(self, lit: Literal, full: bool, explain: bool, keep_trees: bool) -> Answer:
+        self._demand(lit)
         lid = self.gp.index.get(lit)
         if lid is None:
             return Answer(lit, Status.UNDECIDED, (), (), None, (), full)
@@ -162,6 +213,9 @@ class Reasoner:
         lit = self.parse(query)
         if not lit.is_ground:
             raise QueryError(f"{lit} has variables: name a ground literal")
+        if not self.in_language(lit):
+            return ()
+        self._demand(lit)
         lid = self.gp.index.get(lit)
         if lid is None:
             return ()
@@ -193,7 +247,7 @@ class Reasoner:
                 if r is not None and r.kind is RuleKind.DEFEASIBLE and r.id not in seen:
                     seen.add(r.id)
                     ordered.append(r)
-            for rid in sorted(a.rules):  # safety: every rule of A appears (minimality guarantees it)
+            for rid in sorted(a.rules, key=self.gp.rule_key):  # safety: every rule of A appears (minimality guarantees it)
                 if rid not in seen:
                     ordered.append(self.gp.rules[rid])
             got = Argument(a.id, self.gp.lit(a.conclusion), tuple(ordered), tuple(steps))
@@ -209,8 +263,8 @@ class Reasoner:
         d_by_body: dict[int, list[GroundRule]] = {}
         agenda: list[tuple[int, GroundRule]] = []
         counts: dict[int, int] = {}
-        candidates: list[GroundRule] = [gp.rules[rid] for rid in sorted(a.rules)]
-        for l in sorted(derived):
+        candidates: list[GroundRule] = [gp.rules[rid] for rid in sorted(a.rules, key=gp.rule_key)]
+        for l in gp.sorted_literals(derived):
             candidates.extend(gp.rules[rid] for rid in gp.strict_by_head.get(l, ()))
         for r in candidates:
             missing = [b for b in r.body if b not in base]
@@ -286,14 +340,14 @@ class Reasoner:
         return out[id(root)]
 
     # --- diagnostics ----------------------------------------------------------------------------
-    def _explain_contradiction(self, a: int, b: int) -> str:
-        gp = self.gp
+    def _explain_contradiction(self, closure: Closure, a: int, b: int) -> str:
+        gp = closure.gp
         lines = [
             f"the strict part Π (facts and strict rules) is contradictory: it derives both {gp.lit(a)} and {gp.lit(b)}"
         ]
         for lit in (a, b):
             lines.append(f"  {gp.lit(lit)}:")
-            for l, r in self.closure.derivation(lit):
+            for l, r in closure.derivation(lit):
                 if r is None:
                     src = self._fact_position(gp.lit(l))
                     lines.append(f"    {gp.lit(l)}  (fact{', ' + src if src else ''})")

@@ -52,6 +52,14 @@ class Const:
     def __hash__(self) -> int:
         return hash(self.value)
 
+    def __eq__(self, other: object) -> bool:  # hot in grounding: faster than the generated tuple comparison
+        if self is other:
+            return True
+        if type(other) is not Const:
+            return NotImplemented
+        v, w = self.value, other.value
+        return v == w and type(v) is type(w)
+
     def __str__(self) -> str:
         v = self.value
         if isinstance(v, int):

@@ -10,8 +10,8 @@ ROOT = Path(__file__).resolve().parent.parent
 PROGRAMS = ROOT / "programs"
 
 
-def reasoner(text: str, criterion: str = "specificity") -> Reasoner:
-    return Reasoner(Program.from_text(text), criterion)
+def reasoner(text: str, criterion: str = "specificity", grounding: str = "demand") -> Reasoner:
+    return Reasoner(Program.from_text(text), criterion, grounding=grounding)
 
 
 def answer(text: str, query: str, criterion: str = "specificity") -> str:

@@ -9,7 +9,7 @@ def lid(r, text):
 
 
 def test_disagreement_beyond_complementary_pairs():
-    r = reasoner("a. ~s <- p. p -< a. s -< a. q -< a.")
+    r = reasoner("a. ~s <- p. p -< a. s -< a. q -< a.", grounding="full")  # the whole program, indexed
     c = r.conflicts
     assert c.disagree(lid(r, "s"), lid(r, "p"))  # Π ∪ {s, p} derives ~s
     assert not c.disagree(lid(r, "s"), lid(r, "q"))
@@ -19,7 +19,7 @@ def test_disagreement_beyond_complementary_pairs():
 def test_disagreement_needing_both_literals():
     # Π ∪ {p, q} derives ~z by a rule that needs both: p and q disagree with z only together... and
     # p disagrees with q in the presence of z?  No: disagreement is between two literals and Π.
-    r = reasoner("a. ~z <- p, q. z. p -< a. q -< a.")
+    r = reasoner("a. ~z <- p, q. z. p -< a. q -< a.", grounding="full")
     c = r.conflicts
     # z is a fact, so Π ∪ {p, q} is contradictory: p and q disagree with each other
     assert c.disagree(lid(r, "p"), lid(r, "q"))

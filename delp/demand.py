@@ -1,0 +1,447 @@
+"""Demand-driven grounding: only the ground rules a query can reach (its relevance cone).
+
+`delp.grounding.ground` instantiates a program over everything it can derive.  A query needs much less:
+the rules that can take part in the arguments for it and its complement, in their counter-arguments, in
+the counter-arguments of those, and so on.  `DemandGrounder` grows one `GroundProgram` query by query so
+that, after ``demand(q)``, the set R of *demanded* ground literals is closed under
+
+1. **rules, backwards** — for l in R, every ground instance of a rule with head l whose body has a
+   defeasible derivation (lies in F) is in the program, and its body literals are in R;
+2. **complements** — for l in R, its complement is in R;
+3. **strict rules, forwards** — for l in R ∩ F, every ground instance of a strict rule with l in its body
+   and the rest of its body in F is in the program, and its head and other body literals are in R.
+
+(1) gives every argument for a literal of R and every minimal activation set (specificity); (2) and (3)
+give every literal that disagrees with a literal of R, and every strict consequence of an argument.  So
+each computation of the engine about literals of R — arguments, strict closures, disagreement,
+counter-arguments, specificity, concordance — sees exactly the rules the whole ground program would give
+it, and computes the same result; and what it has computed stays true when later queries grow the
+program, since growth never adds a rule whose head is already in R.  (The agreement with full grounding
+is also tested on random programs.)
+
+The evaluation is *tabled*: a demanded literal is a **call** — a pattern with some arguments left open, as
+in ``pref(box1, _)`` — and each call seeds every rule whose head unifies with it; bodies are joined left to
+right (each body literal becomes a call with the bindings known so far), semi-naively over the growing set
+F.  Variables bound by no body literal (rule (31): ``O``) take the value the call gives them, and range
+over the Herbrand universe only when the call leaves them open.  Ground facts are an indexed table, not
+rules.  No recursion: a chain of 100 000 rules is an iteration.
+"""
+
+from __future__ import annotations
+
+from typing import Iterable, Iterator
+
+from .builtins import holds
+from .errors import BudgetExceeded
+from .grounding import GroundProgram, GroundRule, Key, _key, _match, _Plan, herbrand_universe, signatures
+from .program import Program
+from .terms import Const, Literal, Rule, RuleKind, Var
+
+Pattern = tuple  # of Const | None (None: open)
+Call = tuple[Key, Pattern]
+
+
+class _Consumer:
+    """One rule, seeded by a call (its head unified with the call) or, for a forward trigger, by one body
+    literal.  ``forward`` consumers demand their heads."""
+
+    __slots__ = ("plan", "seed", "forward", "born", "access")
+
+    def __init__(self, plan: _Plan, seed: dict, forward: bool, born: int) -> None:
+        self.plan = plan
+        self.seed = seed
+        self.forward = forward
+        self.born = born  # the round in which it was created
+        self.access: list | None = None
+
+
+def _unify_head(head_args: tuple, pattern: Pattern) -> dict | None:
+    b: dict = {}
+    for t, p in zip(head_args, pattern):
+        if type(t) is Const:
+            if p is not None and p != t:
+                return None
+        elif p is not None:
+            cur = b.get(t)
+            if cur is None:
+                b[t] = p
+            elif cur != p:
+                return None
+    return b
+
+
+class DemandGrounder:
+    """Grows ``gp`` with the relevance cone of each demanded literal (see the module docstring)."""
+
+    def __init__(self, program: Program, gp: GroundProgram, max_rules: int = 2_000_000) -> None:
+        self.gp = gp
+        self.max_rules = max_rules
+        self.universe = herbrand_universe(program)
+        gp.universe = self.universe
+        gp.signatures = signatures(program)
+        # ground facts: an indexed table (key -> [(args, rule index)], (key, position, const) -> [...])
+        self._facts: dict[Key, list[tuple[tuple, int]]] = {}
+        self._facts_by_arg: dict[tuple[Key, int, Const], list[tuple[tuple, int]]] = {}
+        self._plans_by_head: dict[Key, list[_Plan]] = {}
+        self._strict_by_body: dict[Key, list[tuple[_Plan, int]]] = {}
+        self._rules: list[Rule] = list(program.rules)
+        for i, r in enumerate(program.rules):
+            if r.kind is RuleKind.FACT and r.head.is_ground:
+                k = _key(r.head)
+                entry = (r.head.args, i)
+                self._facts.setdefault(k, []).append(entry)
+                for pos, a in enumerate(r.head.args):
+                    self._facts_by_arg.setdefault((k, pos, a), []).append(entry)
+                continue
+            plan = _Plan(i, r)
+            plan.all_vars = tuple(r.variables())
+            plan.head_key = _key(r.head)
+            self._plans_by_head.setdefault(_key(r.head), []).append(plan)
+            if r.kind is RuleKind.STRICT:
+                for pos, k in enumerate(plan.keys):
+                    self._strict_by_body.setdefault(k, []).append((plan, pos))
+        # F so far: key -> [args], membership, and (key, position, const) -> [args]
+        self._by_key: dict[Key, list[tuple]] = {}
+        self._members: set[tuple[Key, tuple]] = set()
+        self._index: dict[tuple[Key, tuple[int, ...]], dict[tuple, list[tuple]]] = {}
+        self._index_masks: dict[Key, list[tuple[int, ...]]] = {}
+        self._calls: set[Call] = set()
+        self._call_masks: dict[Key, set[tuple[bool, ...]]] = {}
+        self._consumers_by_key: dict[Key, list[tuple[_Consumer, int]]] = {}
+        self._consumer_ids: set = set()
+        self._new_consumers: list[_Consumer] = []
+        self._delta: dict[Key, list[tuple]] = {}
+        self._emitted: set = set()  # (rule index, values of its variables): instances already produced
+        self._facts_emitted: set[int] = set()
+        self._pending: list[tuple[int, dict | None, Key, tuple]] = []  # instances to materialize
+        self._lit_ids: dict[tuple[Key, tuple], int] = {}
+        self._seen_rules: set = set()
+        self.instances = 0
+        self._round = 0
+
+    # --- public -----------------------------------------------------------------------------------
+    def demand(self, literals: Iterable[Literal]) -> bool:
+        """Make the program complete for ``literals`` (ground); True if it grew."""
+        for lit in literals:
+            self._call(_key(lit), tuple(lit.args))
+        if not self._new_consumers and not self._delta and not self._pending:
+            return False
+        self._run()
+        return self._materialize()
+
+    # --- calls ------------------------------------------------------------------------------------
+    def _call(self, key: Key, pattern: Pattern) -> None:
+        for k in (key, (key[0], key[1], not key[2])):
+            c = (k, pattern)
+            if c in self._calls:
+                continue
+            self._calls.add(c)
+            if self._subsumed(k, pattern):
+                continue
+            self._call_masks.setdefault(k, set()).add(tuple(p is None for p in pattern))
+            self._open(k, pattern)
+
+    def _subsumed(self, key: Key, pattern: Pattern) -> bool:
+        """Is a more general call already open (its consumers produce everything this one would)?"""
+        masks = self._call_masks.get(key)
+        if not masks:
+            return False
+        for m in masks:
+            if all(o or p is not None for p, o in zip(pattern, m)):
+                general = tuple(None if o else p for p, o in zip(pattern, m))
+                if general != pattern and (key, general) in self._calls:
+                    return True
+        return False
+
+    def _open(self, key: Key, pattern: Pattern) -> None:
+        # ground facts matching the call
+        facts = None
+        for pos, p in enumerate(pattern):
+            if p is not None:
+                facts = self._facts_by_arg.get((key, pos, p), ())
+                break
+        if facts is None:
+            facts = self._facts.get(key, ())
+        for args, ri in facts:
+            if ri in self._facts_emitted:
+                continue
+            if all(p is None or p == a for p, a in zip(pattern, args)):
+                self._facts_emitted.add(ri)
+                self._emit_fact(key, args, ri)
+        for plan in self._plans_by_head.get(key, ()):
+            seed = _unify_head(plan.rule.head.args, pattern)
+            if seed is not None:
+                self._consumer(plan, seed, False)
+
+    def _consumer(self, plan: _Plan, seed: dict, forward: bool) -> None:
+        ident = (plan.index, forward, tuple(sorted(((v.name, c) for v, c in seed.items()), key=lambda x: x[0])))
+        if ident in self._consumer_ids:
+            return
+        self._consumer_ids.add(ident)
+        c = _Consumer(plan, seed, forward, self._round)
+        self._new_consumers.append(c)
+        for i, k in enumerate(plan.keys):
+            self._consumers_by_key.setdefault(k, []).append((c, i))
+
+    # --- F ----------------------------------------------------------------------------------------
+    def _add(self, key: Key, args: tuple) -> None:
+        m = (key, args)
+        if m in self._members:
+            return
+        self._members.add(m)
+        self._by_key.setdefault(key, []).append(args)
+        for positions in self._index_masks.get(key, ()):
+            self._index[(key, positions)].setdefault(tuple([args[p] for p in positions]), []).append(args)
+        self._delta.setdefault(key, []).append(args)
+        for plan, pos in self._strict_by_body.get(key, ()):
+            seed = _match(plan.lits[pos].args, args, {})
+            if seed is not None:
+                self._consumer(plan, seed, True)
+
+    def _emit_fact(self, key: Key, args: tuple, ri: int) -> None:
+        self._count()
+        self._pending.append((ri, None, key, args))
+        self._add(key, args)
+
+    def _emit(self, c: _Consumer, binding: dict) -> None:
+        plan = c.plan
+        ident = (plan.index, tuple([binding[v] for v in plan.all_vars]))
+        if ident in self._emitted:
+            return
+        self._emitted.add(ident)
+        self._count()
+        head = plan.rule.head
+        get = binding.get
+        args = tuple([get(a, a) if type(a) is Var else a for a in head.args])
+        key = plan.head_key
+        self._pending.append((plan.index, binding, key, args))
+        self._add(key, args)
+        if c.forward:
+            self._call(key, args)
+
+    def _count(self) -> None:
+        self.instances += 1
+        if self.instances > self.max_rules:
+            raise BudgetExceeded(
+                "ground rule instances", self.max_rules, "the program grounds to too many rules; raise --max-ground-rules"
+            )
+
+    # --- evaluation -------------------------------------------------------------------------------
+    def _run(self) -> None:
+        while self._new_consumers or self._delta:
+            delta = self._delta
+            self._delta = {}
+            fresh = self._new_consumers
+            self._new_consumers = []
+            self._round += 1
+            old = self._round - 1  # consumers born before this are joined with the delta only
+            delta_sets = {k: set(v) for k, v in delta.items()}
+            delta_index: dict = {}  # (key, positions) -> values -> the delta's literals
+            # consumers seen before: joins that use at least one literal new since the last round
+            for k, new_args in delta.items():
+                for c, pos in list(self._consumers_by_key.get(k, ())):
+                    if c.born >= old:
+                        continue
+                    for b in self._join(c, pos, new_args, delta_sets, delta_index):
+                        self._complete(c, b)
+            # new consumers: joined against all of F
+            for c in fresh:
+                for b in self._join(c, -1, (), delta_sets, delta_index):
+                    self._complete(c, b)
+
+    def _access(self, c: _Consumer) -> list[tuple]:
+        """For each body position of ``c``: the argument positions bound when it is reached (by the seed
+        and the earlier body literals), their terms, and the (position, variable) pairs it binds."""
+        acc = c.access
+        if acc is None:
+            plan = c.plan
+            bound = set(c.seed)
+            acc = []
+            for lit in plan.lits:
+                positions, terms, binds = [], [], []
+                for pos, t in enumerate(lit.args):
+                    if type(t) is Const or t in bound:
+                        positions.append(pos)
+                        terms.append(t)
+                    else:
+                        binds.append((pos, t))
+                acc.append((tuple(positions), tuple(terms), tuple(binds)))
+                bound.update(lit.variables())
+            c.access = acc
+        return acc
+
+    def _lookup(self, key: Key, positions: tuple, values: tuple) -> list[tuple]:
+        if not positions:
+            return self._by_key.get(key, [])
+        ix = self._index.get((key, positions))
+        if ix is None:
+            ix = {}
+            for args in self._by_key.get(key, ()):
+                ix.setdefault(tuple([args[p] for p in positions]), []).append(args)
+            self._index[(key, positions)] = ix
+            self._index_masks.setdefault(key, []).append(positions)
+        return ix.get(values, [])
+
+    def _join(self, c: _Consumer, dpos: int, new_args, delta_sets: dict, delta_index: dict) -> Iterator[dict]:
+        """Bindings of ``c``'s body: with ``dpos`` >= 0, literal ``dpos`` from ``new_args``, earlier ones
+        from before this round, later ones from all of F; with ``dpos`` = -1, everything from F.  Each body
+        literal is demanded (a call) with the bindings known when it is reached."""
+        plan = c.plan
+        lits, keys, checks = plan.lits, plan.keys, plan.checks
+        n = len(lits)
+        b0 = c.seed
+        for chk in checks[0]:
+            if all(v in b0 for v in chk.variables()) and not holds(chk.substitute(b0)):
+                return
+        if n == 0:
+            yield b0
+            return
+        access = self._access(c)
+        calls = self._calls
+
+        def cands(i: int, b: dict) -> list:
+            key = keys[i]
+            positions, terms, binds = access[i]
+            values = tuple([t if type(t) is Const else b[t] for t in terms])
+            if binds:
+                pat = [None] * len(lits[i].args)
+                for p, v in zip(positions, values):
+                    pat[p] = v
+                call = (key, tuple(pat))
+            else:
+                call = (key, values)
+            if call not in calls:
+                self._call(key, call[1])
+            if i == dpos:
+                if not positions:
+                    return list(new_args)
+                dix = delta_index.get((key, positions))
+                if dix is None:
+                    dix = delta_index[(key, positions)] = {}
+                    for a in new_args:
+                        dix.setdefault(tuple([a[p] for p in positions]), []).append(a)
+                return dix.get(values, [])
+            found = self._lookup(key, positions, values)
+            if i < dpos:
+                ds = delta_sets.get(key)
+                if ds:
+                    return [a for a in found if a not in ds]
+            return list(found)
+
+        stack: list[tuple[int, dict, list, int]] = [(0, b0, cands(0, b0), 0)]
+        while stack:
+            i, b, cl, k = stack[-1]
+            if k >= len(cl):
+                stack.pop()
+                continue
+            stack[-1] = (i, b, cl, k + 1)
+            args = cl[k]
+            binds = access[i][2]
+            if binds:
+                nb = dict(b)
+                ok = True
+                for p, v in binds:
+                    val = args[p]
+                    cur = nb.get(v)
+                    if cur is None:
+                        nb[v] = val
+                    elif cur != val:
+                        ok = False
+                        break
+                if not ok:
+                    continue
+            else:
+                nb = b
+            ok = True
+            for chk in checks[i + 1]:
+                if not holds(chk.substitute(nb)):
+                    ok = False
+                    break
+            if not ok:
+                continue
+            if i + 1 == n:
+                yield nb
+            else:
+                stack.append((i + 1, nb, cands(i + 1, nb), 0))
+
+    def _complete(self, c: _Consumer, binding: dict) -> None:
+        """Bind the variables no body literal binds (from the seed, else over the Herbrand universe)."""
+        plan = c.plan
+        free = [v for v in plan.free_vars if v not in binding]
+        if not free:
+            for bi in plan.free_builtins:
+                if not holds(bi.substitute(binding)):
+                    return
+            self._emit(c, binding)
+            return
+        todo: list[tuple[int, dict]] = [(0, binding)]
+        while todo:
+            k, b = todo.pop()
+            if k == len(free):
+                if all(holds(bi.substitute(b)) for bi in plan.free_builtins):
+                    self._emit(c, b)
+                continue
+            v = free[k]
+            for const in reversed(self.universe):
+                nb = dict(b)
+                nb[v] = const
+                todo.append((k + 1, nb))
+
+    # --- the ground program -----------------------------------------------------------------------
+    def _intern(self, key: Key, args: tuple) -> int:
+        m = (key, args)
+        i = self._lit_ids.get(m)
+        if i is None:
+            i = self.gp.intern(Literal(key[0], args, key[2]))
+            self._lit_ids[m] = i
+            self._lit_ids[((key[0], key[1], not key[2]), args)] = i + 1
+        return i
+
+    def _materialize(self) -> bool:
+        gp = self.gp
+        pending = self._pending
+        self._pending = []
+        grew = bool(pending)
+        rules_src = self._rules
+        for ri, binding, key, args in pending:
+            hid = self._intern(key, args)
+            gp.derivable.add(hid)
+            if binding is None:  # a ground fact
+                ident = (RuleKind.FACT, hid, frozenset())
+                if ident not in self._seen_rules:
+                    self._seen_rules.add(ident)
+                    gp.facts.append(hid)
+                continue
+            rule = rules_src[ri]
+            body_ids: list[int] = []
+            shown = []
+            for b in rule.body:
+                if type(b) is Literal:
+                    get = binding.get
+                    bargs = tuple([get(a, a) if type(a) is Var else a for a in b.args])
+                    lid = self._intern(_key(b), bargs)
+                    if lid not in body_ids:
+                        body_ids.append(lid)
+                    shown.append(gp.literals[lid])
+                else:
+                    shown.append(b.substitute(binding))
+            kind = rule.kind
+            if kind is RuleKind.STRICT and not body_ids:
+                kind = RuleKind.FACT
+            ident = (kind, hid, frozenset(body_ids))
+            if ident in self._seen_rules:
+                continue
+            self._seen_rules.add(ident)
+            if kind is RuleKind.FACT:
+                gp.facts.append(hid)
+                continue
+            display = Rule(gp.literals[hid], tuple(shown), rule.kind, rule.label, rule.position)
+            gr = GroundRule(len(gp.rules), hid, tuple(body_ids), kind, display, ri)
+            gp.rules.append(gr)
+            if kind is RuleKind.STRICT:
+                gp.strict_by_head.setdefault(hid, []).append(gr.id)
+                for b in gr.body:
+                    gp.strict_by_body.setdefault(b, []).append(gr.id)
+            else:
+                gp.defeasible_by_head.setdefault(hid, []).append(gr.id)
+        return grew

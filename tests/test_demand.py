@@ -1,0 +1,154 @@
+"""delp.demand: demand-driven grounding gives the answers — and the very same explanations — as grounding
+the whole program (`delp.grounding`), whatever was asked before.
+
+Why the answers must agree: the module docstring of delp/demand.py argues that every computation about a
+demanded literal sees exactly the rules the full ground program gives it.  Why the explanations must
+agree too: arguments, disagreeing literals and derivations are listed in a canonical order (by rule and
+literal, not by the order of grounding), so nothing visible depends on how the program was grounded.
+"""
+
+from __future__ import annotations
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from delp import Program, Reasoner
+from delp.answers import Answer, TreeNode
+from helpers import PROGRAMS
+
+CONSTS = ["a", "b", "c"]
+PREDS = {"p": 1, "q": 2, "r": 1, "s": 2}
+VARS = ["X", "Y", "Z"]
+
+
+@st.composite
+def fo_literal(draw, ground: bool = False):
+    pred = draw(st.sampled_from(sorted(PREDS)))
+    terms = [draw(st.sampled_from(CONSTS if ground else VARS + CONSTS[:1])) for _ in range(PREDS[pred])]
+    neg = "~" if draw(st.booleans()) else ""
+    return f"{neg}{pred}({', '.join(terms)})"
+
+
+@st.composite
+def fo_program(draw):
+    """First-order programs over p/1, q/2, r/1, s/2: ground facts, strict and defeasible rules whose
+    variables may occur only in the head (they then range over every constant), and diff/2."""
+    out = set()
+    for _ in range(draw(st.integers(1, 4))):
+        out.add(f"{draw(fo_literal(ground=True))}.")
+    for _ in range(draw(st.integers(0, 3))):
+        body = draw(st.lists(fo_literal(), min_size=1, max_size=2, unique=True))
+        out.add(f"{draw(fo_literal())} <- {', '.join(body)}.")
+    for _ in range(draw(st.integers(1, 6))):
+        body = draw(st.lists(fo_literal(), min_size=0, max_size=2, unique=True))
+        if body and draw(st.booleans()):
+            body.append("diff(X, Y)")
+        out.add(f"{draw(fo_literal())} -< {', '.join(body) if body else 'true'}.")
+    return "\n".join(sorted(out))
+
+
+def queries() -> list[str]:
+    out = []
+    for pred, n in sorted(PREDS.items()):
+        if n == 1:
+            out += [f"{pred}({c})" for c in CONSTS]
+        else:
+            out += [f"{pred}({c}, {d})" for c in CONSTS for d in CONSTS]
+    return out + ["~" + q for q in out]
+
+
+def canonical(ans: Answer) -> tuple:
+    """An answer as plain data: status, arguments (rule texts in order) and trees, without engine ids."""
+
+    def arg(a):
+        return None if a is None else (str(a.conclusion), tuple(str(r) for r in a.rules))
+
+    def tree(n: TreeNode):
+        return (
+            arg(n.argument),
+            n.mark.value,
+            n.kind.value if n.kind else None,
+            arg(n.attacked),
+            tuple(tree(c) for c in n.children),
+            tuple((arg(x), k.value, arg(s), why.value) for x, k, s, why in n.rejected),
+            n.pruned,
+        )
+
+    return (
+        ans.status.value,
+        tuple(arg(a) for a in ans.arguments),
+        tuple(arg(a) for a in ans.complement_arguments),
+        arg(ans.warranting),
+        tuple(tree(t) for t in ans.trees),
+    )
+
+
+def answers(text: str, grounding: str, qs: list[str]) -> list[tuple]:
+    try:
+        r = Reasoner(Program.from_text(text), grounding=grounding)
+    except Exception as e:  # both modes must refuse the same programs (contradictory Π)
+        return [("error", type(e).__name__, str(e))]
+    return [canonical(r.query(q, explain=True)) for q in qs]
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(fo_program())
+def test_demand_and_full_grounding_explain_alike(text):
+    qs = queries()
+    assert answers(text, "demand", qs) == answers(text, "full", qs)
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(fo_program(), st.randoms(use_true_random=False))
+def test_an_answer_does_not_depend_on_the_queries_before_it(text, rnd):
+    # each query alone, on a fresh reasoner, against the same queries asked in a random order
+    qs = queries()
+    alone = {q: answers(text, "demand", [q])[0] for q in qs}
+    shuffled = qs[:]
+    rnd.shuffle(shuffled)
+    asked = answers(text, "demand", shuffled)
+    if asked[0][0] == "error":  # Π is contradictory: every fresh reasoner refuses the program alike
+        assert all(alone[q] == asked[0] for q in qs)
+        return
+    assert dict(zip(shuffled, asked)) == alone
+
+
+def test_paper_programs_explain_alike_in_both_modes():
+    for path in sorted((PROGRAMS / "paper").glob("example*.delp")):
+        prog = Program.from_files([path])
+        qs = [f"choose(box{i})" for i in range(1, 6)]
+        got = [canonical(Reasoner(prog).query(q, explain=True, full=True)) for q in qs]
+        want = [canonical(Reasoner(prog, grounding="full").query(q, explain=True, full=True)) for q in qs]
+        assert got == want, path.name
+
+
+def test_head_only_variables_take_the_value_the_query_gives():
+    # rule (31)'s shape: O occurs only in the head.  Full grounding ranges O over every constant (5 here);
+    # a query about one O grounds the rule for that O alone (its complement's rule likewise).
+    text = "box(b1). box(b2). robot(k1). robot(k2). store(s). ~near(X, Y, O) -< box(X), box(Y)."
+    r = Reasoner(Program.from_text(text))
+    assert r.query("~near(b1, b2, k1)").status.value == "YES"
+    heads = {str(g.display.head) for g in r.gp.rules}
+    assert heads == {"~near(b1, b2, k1)"}
+    full = Reasoner(Program.from_text(text), grounding="full")
+    assert len(full.gp.rules) == 2 * 2 * 5
+
+
+def test_a_contradictory_strict_part_is_reported_even_if_no_query_reaches_it():
+    # Π derives t and ~t; the query is about something else entirely, but Π must be non-contradictory
+    import pytest
+
+    from delp.errors import ContradictoryStrictPart
+
+    with pytest.raises(ContradictoryStrictPart, match="~t"):
+        Reasoner(Program.from_text("a. t <- a. ~t <- a. p -< true."))
+
+
+def test_growth_keeps_earlier_answers():
+    # a later query grows the ground program; asking the first query again gives the same answer object
+    r = Reasoner(Program.from_files([PROGRAMS / "paper" / "example2.delp"]))
+    first = canonical(r.query("choose(box1)", explain=True))
+    n = len(r.gp.rules)
+    r.query("choose(box2)")
+    assert len(r.gp.rules) > n
+    assert canonical(r.query("choose(box1)", explain=True)) == first
