@@ -13,7 +13,7 @@ from __future__ import annotations
 from .budget import Meter
 from .closure import Closure
 from .grounding import GroundProgram
-from .support import Family, solve
+from .support import Family, flat, solve
 
 
 class Arg:
@@ -142,7 +142,8 @@ class ArgumentBase:
         # canonical order (smallest first, then by the rules' canonical keys): independent of the order
         # in which the program was grounded
         rk = self.gp.rule_key
-        ordered = sorted(fam, key=lambda s: (len(s), sorted(rk(r) for r in s)))
+        sets = [flat(s) for s in fam]
+        ordered = sets if len(sets) == 1 else sorted(sets, key=lambda s: (len(s), sorted(rk(r) for r in s)))
         out = tuple(self._make(s, lit) for s in ordered)
         self._args[lit] = out
         return out

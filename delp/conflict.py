@@ -81,9 +81,14 @@ class Conflicts:
             against = self.disagreeing(h)
             if not against:
                 continue
-            subs = self.args.sub_arguments(target, h)
+            subs = None  # the sub-arguments at h, built only if some literal against h has arguments
             for x in against:
-                for attacker in self.args.arguments(x):
+                attackers = self.args.arguments(x)
+                if not attackers:
+                    continue
+                if subs is None:
+                    subs = self.args.sub_arguments(target, h)
+                for attacker in attackers:
                     for sub in subs:
                         out.append((attacker, sub))
         got = tuple(out)

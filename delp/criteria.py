@@ -23,7 +23,7 @@ from .budget import Meter
 from .closure import Closure
 from .errors import BudgetExceeded
 from .grounding import GroundProgram
-from .support import Family, solve
+from .support import Family, flat, solve
 
 
 class Criterion(Protocol):
@@ -118,7 +118,7 @@ class GeneralizedSpecificity:
         for l, f in known.local.items():
             if l not in affected:
                 self._global[l] = f
-        out = tuple(h for h in fam if not self._trivially(h, a.conclusion))
+        out = tuple(h for h in map(flat, fam) if not self._trivially(h, a.conclusion))
         self._nt[a.id] = out
         return out
 

@@ -15,15 +15,70 @@ minimal sub-derivations), so the minimal families are complete.
 from __future__ import annotations
 
 from itertools import product
-from typing import Callable, Iterable, Sequence
+from typing import Callable, Iterable, Iterator, Sequence
 
-Family = tuple[frozenset[int], ...]
+
+class Union:
+    """A support kept as an unflattened union — ``own`` ∪ parts — so that a long chain of rules shares its
+    sub-supports instead of copying them (chain(n) would otherwise build sets of sizes 1, 2, ..., n).
+    Used only outside cycles, for large unions; `flat` materializes it (iteratively: no recursion), and
+    identity is the object's, as for the memo keys it serves."""
+
+    __slots__ = ("own", "parts", "size", "_flat")
+
+    def __init__(self, own: frozenset[int], parts: tuple, size: int) -> None:
+        self.own = own
+        self.parts = parts
+        self.size = size  # an upper bound on the number of members
+        self._flat: frozenset[int] | None = None
+
+    def flat(self) -> frozenset[int]:
+        got = self._flat
+        if got is None:
+            out: set[int] = set(self.own)
+            seen: set[int] = set()
+            stack = list(self.parts)
+            while stack:
+                p = stack.pop()
+                if type(p) is Union:
+                    if id(p) in seen:
+                        continue
+                    seen.add(id(p))
+                    if p._flat is not None:
+                        out |= p._flat
+                        continue
+                    out |= p.own
+                    stack.extend(p.parts)
+                else:
+                    out |= p
+            got = self._flat = frozenset(out)
+        return got
+
+    def __iter__(self) -> Iterator[int]:
+        return iter(self.flat())
+
+    def __len__(self) -> int:
+        return len(self.flat())
+
+
+LAZY_OVER = 64  # unions whose parts hold more members than this stay unflattened
+
+
+def flat(s) -> frozenset[int]:
+    return s.flat() if type(s) is Union else s
+
+
+Family = tuple  # of frozenset[int] | Union
 RulesFor = Callable[[int], Sequence[tuple[Sequence[int], int | None]]]
 
 
-def minimize(sets: Iterable[frozenset[int]]) -> Family:
-    """The ⊆-minimal sets of ``sets``, deduplicated, in a canonical order (size, then sorted members)."""
-    distinct = set(sets)
+def minimize(sets: Iterable) -> Family:
+    """The ⊆-minimal sets of ``sets``, deduplicated, in a canonical order (size, then sorted members).
+    A single candidate is returned as it is (a `Union` stays unflattened)."""
+    sets = list(sets)
+    if len(sets) == 1:
+        return (sets[0],)
+    distinct = {flat(x) for x in sets}
     if len(distinct) <= 1:
         return tuple(distinct)
     uniq = sorted(distinct, key=lambda s: (len(s), sorted(s)))
@@ -110,6 +165,13 @@ def solve(
     return known[target]
 
 
+_EMPTY: frozenset[int] = frozenset()
+
+
+def _size(x) -> int:
+    return x.size if type(x) is Union else len(x)
+
+
 def _settle(comp, rules_for, leaf, known, accept, on_candidates, settled) -> None:
     members = set(comp)
     current: dict[int, Family] = {l: () for l in comp}
@@ -132,7 +194,7 @@ def _settle(comp, rules_for, leaf, known, accept, on_candidates, settled) -> Non
                         fams.append(f)
                     if not ok:
                         continue
-                    extra = frozenset((tok,)) if tok is not None else frozenset()
+                    extra = frozenset((tok,)) if tok is not None else _EMPTY
                     if on_candidates is not None:
                         n = 1
                         for f in fams:
@@ -141,7 +203,14 @@ def _settle(comp, rules_for, leaf, known, accept, on_candidates, settled) -> Non
                     for k, combo in enumerate(product(*fams)):
                         if on_candidates is not None and k and not k & 255:
                             on_candidates(0)  # lets a time budget interrupt a long product
-                        s = extra.union(*combo) if combo else extra
+                        if not combo:
+                            s = extra
+                        elif len(combo) == 1 and not extra:
+                            s = combo[0]
+                        elif not cyclic and sum(_size(x) for x in combo) > LAZY_OVER:
+                            s = Union(extra, combo, len(extra) + sum(_size(x) for x in combo))
+                        else:
+                            s = extra.union(*(flat(x) for x in combo))
                         if accept is None or accept(l, s, tok, combo):
                             cands.append(s)
             fam = minimize(cands)
