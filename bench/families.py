@@ -131,13 +131,19 @@ def delp_gen(facts: int, rules: int, heads: int, body: int, depth: int, seed: in
     return "\n".join(lines), levels_[depth][0], "specificity"
 
 
+def pairs(n: int) -> tuple[str, str, str]:
+    """First-order grounding: n constants, ``link(X, Y) -< node(X), node(Y).`` grounds to n² rules."""
+    lines = [f"node(c{i})." for i in range(n)] + ["link(X, Y) -< node(X), node(Y).", "~link(X, X) <- node(X)."]
+    return "\n".join(lines), f"link(c0, c{n - 1})", "specificity"
+
+
 @dataclass
 class Measure:
     name: str
     size: int
     parse: float
-    ground: float
-    query: float
+    ground: float  # loading (Π checked, the grounder set up) and the demand-driven grounding of the query
+    query: float  # the rest of the query
     answer: str
     ground_rules: int
     arguments: int
@@ -158,7 +164,8 @@ def measure(name: str, size: int, gen, repeat: int = 1, memory: bool = True) -> 
         t2 = time.perf_counter()
         a = r.query(q)
         t3 = time.perf_counter()
-        row = (t1 - t0, t2 - t1, t3 - t2)
+        g = r.ground_seconds
+        row = (t1 - t0, t2 - t1 + g, t3 - t2 - g)
         best = row if best is None or sum(row) < sum(best) else best
     peak = 0.0
     if memory:
@@ -186,7 +193,7 @@ def exponent(xs: list[int], ys: list[float]) -> float:
 def report(quick: bool = False, repeat: int = 1) -> list[str]:
     sys.setrecursionlimit(10_000)  # delp itself never recurses deeply; this guards the benchmark only
     fams = {
-        "chain(n)": ([100, 1_000, 4_000] if not quick else [100, 1_000], chain),
+        "chain(n)": ([100, 1_000, 10_000, 100_000] if not quick else [100, 1_000], chain),
         "tree(n, 3)": ([4, 6, 8] if not quick else [4, 6], lambda n: tree(n, 3)),
         "dag(n, 3)": ([10, 100, 1_000] if not quick else [10, 100], lambda n: dag(n, 3)),
         "levels(n)": ([10, 100, 1_000] if not quick else [10, 100], levels),
@@ -197,7 +204,9 @@ def report(quick: bool = False, repeat: int = 1) -> list[str]:
         "## Scalable families",
         "",
         "After Maher et al. (2001), written in DeLP (bench/families.py documents each); one query each. Times in "
-        "ms; *k* is the exponent fitted to total time ≈ c·size^k over the sizes shown.",
+        "ms; *ground* = loading (the check that Π is non-contradictory) plus the demand-driven grounding the query "
+        "triggers; *query* = the rest of the query; *k* is the exponent fitted to total time ≈ c·size^k over the "
+        "sizes shown. Peak memory (tracemalloc) is measured below 10 000 rules only (—: not measured).",
         "",
         "| family | size | parse | ground | query | answer | ground rules | arguments | nodes | cmp | peak MiB |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
@@ -206,13 +215,47 @@ def report(quick: bool = False, repeat: int = 1) -> list[str]:
     for fam, (sizes, gen) in fams.items():
         ms = []
         for n in sizes:
-            m = measure(fam, n, gen(n), repeat, memory=True)
+            m = measure(fam, n, gen(n), repeat if n < 10_000 else 1, memory=n < 10_000)
             ms.append(m)
             out.append(
                 f"| {fam} | {n} | {m.parse * 1e3:.1f} | {m.ground * 1e3:.1f} | {m.query * 1e3:.1f} | {m.answer} | "
-                f"{m.ground_rules} | {m.arguments} | {m.nodes} | {m.comparisons} | {m.peak_mib:.1f} |"
+                f"{m.ground_rules} | {m.arguments} | {m.nodes} | {m.comparisons} | "
+                f"{f'{m.peak_mib:.1f}' if m.peak_mib else '—'} |"
             )
         k = exponent([m.ground_rules for m in ms], [m.parse + m.ground + m.query for m in ms])
         exps.append(f"- {fam}: k = {k:.2f} (against the number of ground rules)")
     out += ["", "Fitted scaling exponents:", "", *exps, ""]
+    out += grounding_report(quick)
     return out
+
+
+def grounding_report(quick: bool = False) -> list[str]:
+    """Grounding alone, at about 100 000 ground rules: the whole program (`delp ground`, `grounding="full"`)
+    against what one query demands."""
+    from delp.grounding import ground
+
+    cases = [("chain(n)", 100_000 if not quick else 10_000, chain), ("pairs(n)", 316 if not quick else 100, pairs)]
+    out = [
+        "## Grounding",
+        "",
+        "Seconds to ground the whole program (`ground()`, as `delp ground` and `grounding=\"full\"` do) and "
+        "to load and answer one query with demand-driven grounding (the default). pairs(n): "
+        "`link(X, Y) -< node(X), node(Y).` over n constants, queried for one pair.",
+        "",
+        "| program | size | ground rules (whole) | whole program s | one query (demand) s | ground rules (demand) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name, n, gen in cases:
+        text, q, crit = gen(n)
+        p = Program.from_text(text)
+        gc.collect()
+        t = time.perf_counter()
+        gp = ground(p, BIG.max_ground_rules)
+        t_full = time.perf_counter() - t
+        gc.collect()
+        t = time.perf_counter()
+        r = Reasoner(p, crit, BIG)
+        r.query(q)
+        t_demand = time.perf_counter() - t
+        out.append(f"| {name} | {n} | {len(gp.rules)} | {t_full:.2f} | {t_demand:.2f} | {len(r.gp.rules)} |")
+    return out + [""]

@@ -66,10 +66,14 @@ def median_time(fn, repeat: int) -> float:
     return statistics.median(times)
 
 
+totals: dict[str, float] = {}
+
+
 def paper(repeat: int) -> tuple[list[str], float, float]:
     rows = []
     total_cold = 0.0
     total_warm = 0.0
+    totals.update(full_load=0.0, full_queries=0.0, dground=0.0)
     for path in sorted((ROOT / "programs" / "paper").glob("*.delp")):
         qs = queries_of(path)
         if not qs:
@@ -78,14 +82,18 @@ def paper(repeat: int) -> tuple[list[str], float, float]:
         t_parse = median_time(lambda: Program.from_files([path]), repeat)
         t_ground = median_time(lambda: Reasoner(text_prog), repeat)
 
-        def cold():
-            r = Reasoner(text_prog)
+        def cold(mode="demand"):
+            r = Reasoner(text_prog, grounding=mode)
             t = time.perf_counter()
             for q in qs:
                 r.query(q)
-            return time.perf_counter() - t
+            return time.perf_counter() - t, r.ground_seconds
 
-        t_queries = statistics.median(cold() for _ in range(repeat))
+        runs = [cold() for _ in range(repeat)]
+        t_queries = statistics.median(x for x, _ in runs)
+        t_dground = statistics.median(g for _, g in runs)
+        t_full_load = median_time(lambda: Reasoner(text_prog, grounding="full"), repeat)
+        t_full_queries = statistics.median(cold("full")[0] for _ in range(repeat))
         r = Reasoner(text_prog)
         nodes = 0
         for q in qs:
@@ -101,9 +109,13 @@ def paper(repeat: int) -> tuple[list[str], float, float]:
         s = r.stats()
         total_cold += t_queries
         total_warm += t_warm
+        totals["full_load"] += t_full_load
+        totals["full_queries"] += t_full_queries
+        totals["dground"] += t_dground
         rows.append(
             f"| {path.name} | {len(qs)} | {t_parse * 1e3:.1f} | {t_ground * 1e3:.1f} | {t_queries * 1e3:.1f} | "
-            f"{t_warm * 1e3:.2f} | {s['ground_rules']} | {s['arguments_built']} | {nodes} | {s['comparisons']} | {peak / 2**20:.1f} |"
+            f"{t_dground * 1e3:.1f} | {t_warm * 1e3:.2f} | {t_full_load * 1e3:.1f} | {t_full_queries * 1e3:.1f} | "
+            f"{s['ground_rules']} | {s['arguments_built']} | {nodes} | {s['comparisons']} | {peak / 2**20:.1f} |"
         )
     return rows, total_cold, total_warm
 
@@ -134,16 +146,22 @@ def main() -> None:
         "",
         "## The paper's programs",
         "",
-        "*cold* = all the header's queries on a fresh `Reasoner` (after loading: arguments, defeaters and "
-        "comparisons are built by the queries); *warm* = the same queries again on the same `Reasoner` "
-        "(memoized). *nodes* = dialectical-tree nodes visited by the pruned answering procedure; *cmp* = "
-        "specificity comparisons computed; *peak* = peak traced memory of parse + ground + queries.",
+        "*load* = `Reasoner(program)`: the check that Π is non-contradictory (demand-driven grounding, the "
+        "default); *cold* = all the header's queries on a fresh `Reasoner` — they ground what they reach "
+        "(*of which grounding*) and build arguments, defeaters and comparisons; *warm* = the same queries "
+        "again on the same `Reasoner` (memoized). *full load* / *full cold* = the same with "
+        "`grounding=\"full\"` (the whole program grounded when loading). *ground rules* = rules the queries "
+        "grounded; *nodes* = dialectical-tree nodes visited by the pruned answering procedure; *cmp* = "
+        "specificity comparisons computed; *peak* = peak traced memory of parse + load + queries.",
         "",
-        "| program | queries | parse | ground | cold queries | warm queries | ground rules | arguments | nodes | cmp | peak MiB |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "| program | queries | parse | load | cold queries | of which grounding | warm queries | full load | full cold | ground rules | arguments | nodes | cmp | peak MiB |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
         *rows,
         "",
-        f"**All paper queries together, after loading: {cold * 1e3:.1f} ms cold, {warm * 1e3:.2f} ms warm.**",
+        f"**All paper queries together, after loading: {cold * 1e3:.1f} ms cold (of which "
+        f"{totals['dground'] * 1e3:.1f} ms demand-driven grounding), {warm * 1e3:.2f} ms warm.** With the whole "
+        f"program grounded at load time: {totals['full_load'] * 1e3:.1f} ms loading, "
+        f"{totals['full_queries'] * 1e3:.1f} ms cold queries.",
         "",
     ]
     if not args.no_families:

@@ -33,41 +33,144 @@ from typing import Iterable, Iterator
 
 from .builtins import holds
 from .errors import BudgetExceeded
-from .grounding import GroundProgram, GroundRule, Key, _key, _match, _Plan, herbrand_universe, signatures
+from .grounding import GroundProgram, GroundRule, Key, _key, herbrand_universe, signatures
 from .program import Program
-from .terms import Const, Literal, Rule, RuleKind, Var
+from .terms import Builtin, BuiltinOp, Const, Literal, Rule, RuleKind, Var
 
 Pattern = tuple  # of Const | None (None: open)
 Call = tuple[Key, Pattern]
 
 
+_DIFF = (BuiltinOp.DIFF, BuiltinOp.NE)
+
+
+def _eval(op: BuiltinOp, left, right) -> bool:
+    """A built-in on raw constant values (a symbol is a str, an integer an int: never equal)."""
+    if op in _DIFF:
+        return left != right or type(left) is not type(right)
+    if op is BuiltinOp.EQ:
+        return left == right and type(left) is type(right)
+    return holds(Builtin(op, Const(left), Const(right)))
+
+
+class _Compiled:
+    """A non-fact rule compiled for joining: variables are numbered (slots), terms are (is_constant,
+    constant or slot), so that bindings are lists and no variable is hashed in the inner loops."""
+
+    __slots__ = (
+        "index", "rule", "kind", "nvars", "vars", "head_key", "head", "keys", "lits", "builtins", "lit_slots", "_shapes"
+    )
+
+    def __init__(self, index: int, rule: Rule) -> None:
+        self.index = index
+        self.rule = rule
+        self.kind = rule.kind
+        self.vars = tuple(rule.variables())
+        slot = {v: i for i, v in enumerate(self.vars)}
+        self.nvars = len(self.vars)
+
+        def term(t):
+            return (True, t.value) if type(t) is Const else (False, slot[t])
+
+        self.head_key = _key(rule.head)
+        self.head = tuple(term(t) for t in rule.head.args)
+        lits = rule.literals()
+        self.keys = tuple(_key(l) for l in lits)
+        self.lits = tuple(tuple(term(t) for t in l.args) for l in lits)
+        self.lit_slots = tuple(frozenset(slot[v] for v in l.variables()) for l in lits)
+        self.builtins = tuple(
+            (b.op, term(b.left), term(b.right), frozenset(slot[v] for v in b.variables())) for b in rule.builtins()
+        )
+        self._shapes: dict[tuple[bool, ...], tuple] = {}
+
+    def shape(self, seeded: tuple[bool, ...]) -> tuple:
+        """For a seed binding the slots marked in ``seeded``: per body position, the argument positions
+        bound when the join reaches it, their terms, and the slots it binds; the built-ins testable after
+        each position; and the slots left free (ranging over the Herbrand universe)."""
+        got = self._shapes.get(seeded)
+        if got is not None:
+            return got
+        bound = {i for i, x in enumerate(seeded) if x}
+        pending = list(self.builtins)
+        checks = []
+
+        def ready():
+            nonlocal pending
+            now = [b for b in pending if b[3] <= bound]
+            pending = [b for b in pending if not b[3] <= bound]
+            return tuple(now)
+
+        checks.append(ready())
+        access = []
+        for terms, slots in zip(self.lits, self.lit_slots):
+            positions, vals, binds = [], [], []
+            first: set[int] = set()
+            for pos, (is_c, x) in enumerate(terms):
+                if is_c or x in bound:
+                    positions.append(pos)
+                    vals.append((is_c, x))
+                else:
+                    binds.append((pos, x, x in first))  # (position, slot, already bound by this literal)
+                    first.add(x)
+            access.append((tuple(positions), tuple(vals), tuple(binds), len(terms)))
+            bound |= slots
+            checks.append(ready())
+        free = tuple(i for i in range(self.nvars) if i not in bound)
+        checks[-1] = checks[-1] + tuple(pending)  # built-ins on free slots: after completion
+        got = self._shapes[seeded] = (tuple(access), tuple(checks), free)
+        return got
+
+
 class _Consumer:
     """One rule, seeded by a call (its head unified with the call) or, for a forward trigger, by one body
-    literal.  ``forward`` consumers demand their heads."""
+    literal; ``forward`` consumers demand their heads.  For each body position it knows which argument
+    positions are bound when the join reaches it, which slots it binds, and which built-ins it can test."""
 
-    __slots__ = ("plan", "seed", "forward", "born", "access")
+    __slots__ = ("rule", "seed", "forward", "born", "access", "checks", "free")
 
-    def __init__(self, plan: _Plan, seed: dict, forward: bool, born: int) -> None:
-        self.plan = plan
+    def __init__(self, rule: _Compiled, seed: list, forward: bool, born: int) -> None:
+        self.rule = rule
         self.seed = seed
         self.forward = forward
         self.born = born  # the round in which it was created
-        self.access: list | None = None
+        self.access, self.checks, self.free = rule.shape(tuple(v is not None for v in seed))
 
 
-def _unify_head(head_args: tuple, pattern: Pattern) -> dict | None:
-    b: dict = {}
-    for t, p in zip(head_args, pattern):
-        if type(t) is Const:
-            if p is not None and p != t:
+def _unify_head(rule: _Compiled, pattern: Pattern) -> list | None:
+    b: list = [None] * rule.nvars
+    for (is_c, x), p in zip(rule.head, pattern):
+        if is_c:
+            if p is not None and p != x:
                 return None
         elif p is not None:
-            cur = b.get(t)
+            cur = b[x]
             if cur is None:
-                b[t] = p
+                b[x] = p
             elif cur != p:
                 return None
     return b
+
+
+def _match_lit(terms: tuple, args: tuple, nvars: int) -> list | None:
+    b: list = [None] * nvars
+    for (is_c, x), a in zip(terms, args):
+        if is_c:
+            if x != a:
+                return None
+        else:
+            cur = b[x]
+            if cur is None:
+                b[x] = a
+            elif cur != a:
+                return None
+    return b
+
+
+def _builtins_hold(checks: tuple, b: list) -> bool:
+    for op, (lc, lx), (rc, rx), _slots in checks:
+        if not _eval(op, lx if lc else b[lx], rx if rc else b[rx]):
+            return False
+    return True
 
 
 class DemandGrounder:
@@ -78,25 +181,28 @@ class DemandGrounder:
         self.max_rules = max_rules
         self.universe = herbrand_universe(program)
         gp.universe = self.universe
+        # inside, constants are their raw values (str or int): hashed and compared by C code
+        self._universe_values = tuple(c.value for c in self.universe)
+        self._consts: dict = {}
         gp.signatures = signatures(program)
         # ground facts: an indexed table (key -> [(args, rule index)], (key, position, const) -> [...])
         self._facts: dict[Key, list[tuple[tuple, int]]] = {}
         self._facts_by_arg: dict[tuple[Key, int, Const], list[tuple[tuple, int]]] = {}
-        self._plans_by_head: dict[Key, list[_Plan]] = {}
-        self._strict_by_body: dict[Key, list[tuple[_Plan, int]]] = {}
+        self._plans_by_head: dict[Key, list[_Compiled]] = {}
+        self._strict_by_body: dict[Key, list[tuple[_Compiled, int]]] = {}
         self._rules: list[Rule] = list(program.rules)
+        self._vars: dict[int, tuple[Var, ...]] = {}
         for i, r in enumerate(program.rules):
             if r.kind is RuleKind.FACT and r.head.is_ground:
                 k = _key(r.head)
-                entry = (r.head.args, i)
+                entry = (tuple([a.value for a in r.head.args]), i)
                 self._facts.setdefault(k, []).append(entry)
-                for pos, a in enumerate(r.head.args):
+                for pos, a in enumerate(entry[0]):
                     self._facts_by_arg.setdefault((k, pos, a), []).append(entry)
                 continue
-            plan = _Plan(i, r)
-            plan.all_vars = tuple(r.variables())
-            plan.head_key = _key(r.head)
-            self._plans_by_head.setdefault(_key(r.head), []).append(plan)
+            plan = _Compiled(i, r)
+            self._vars[i] = plan.vars
+            self._plans_by_head.setdefault(plan.head_key, []).append(plan)
             if r.kind is RuleKind.STRICT:
                 for pos, k in enumerate(plan.keys):
                     self._strict_by_body.setdefault(k, []).append((plan, pos))
@@ -123,7 +229,7 @@ class DemandGrounder:
     def demand(self, literals: Iterable[Literal]) -> bool:
         """Make the program complete for ``literals`` (ground); True if it grew."""
         for lit in literals:
-            self._call(_key(lit), tuple(lit.args))
+            self._call(_key(lit), tuple([a.value for a in lit.args]))
         if not self._new_consumers and not self._delta and not self._pending:
             return False
         self._run()
@@ -169,12 +275,12 @@ class DemandGrounder:
                 self._facts_emitted.add(ri)
                 self._emit_fact(key, args, ri)
         for plan in self._plans_by_head.get(key, ()):
-            seed = _unify_head(plan.rule.head.args, pattern)
+            seed = _unify_head(plan, pattern)
             if seed is not None:
                 self._consumer(plan, seed, False)
 
-    def _consumer(self, plan: _Plan, seed: dict, forward: bool) -> None:
-        ident = (plan.index, forward, tuple(sorted(((v.name, c) for v, c in seed.items()), key=lambda x: x[0])))
+    def _consumer(self, plan: _Compiled, seed: list, forward: bool) -> None:
+        ident = (plan.index, forward, tuple(seed))
         if ident in self._consumer_ids:
             return
         self._consumer_ids.add(ident)
@@ -194,7 +300,7 @@ class DemandGrounder:
             self._index[(key, positions)].setdefault(tuple([args[p] for p in positions]), []).append(args)
         self._delta.setdefault(key, []).append(args)
         for plan, pos in self._strict_by_body.get(key, ()):
-            seed = _match(plan.lits[pos].args, args, {})
+            seed = _match_lit(plan.lits[pos], args, plan.nvars)
             if seed is not None:
                 self._consumer(plan, seed, True)
 
@@ -203,17 +309,17 @@ class DemandGrounder:
         self._pending.append((ri, None, key, args))
         self._add(key, args)
 
-    def _emit(self, c: _Consumer, binding: dict) -> None:
-        plan = c.plan
-        ident = (plan.index, tuple([binding[v] for v in plan.all_vars]))
+    def _emit(self, c: _Consumer, binding: list) -> None:
+        plan = c.rule
+        values = tuple(binding)
+        ident = (plan.index, values)
         if ident in self._emitted:
             return
         self._emitted.add(ident)
         self._count()
-        head = plan.rule.head
-        get = binding.get
-        args = tuple([get(a, a) if type(a) is Var else a for a in head.args])
+        args = tuple([x if is_c else binding[x] for is_c, x in plan.head])
         key = plan.head_key
+        binding = values
         self._pending.append((plan.index, binding, key, args))
         self._add(key, args)
         if c.forward:
@@ -249,27 +355,6 @@ class DemandGrounder:
                 for b in self._join(c, -1, (), delta_sets, delta_index):
                     self._complete(c, b)
 
-    def _access(self, c: _Consumer) -> list[tuple]:
-        """For each body position of ``c``: the argument positions bound when it is reached (by the seed
-        and the earlier body literals), their terms, and the (position, variable) pairs it binds."""
-        acc = c.access
-        if acc is None:
-            plan = c.plan
-            bound = set(c.seed)
-            acc = []
-            for lit in plan.lits:
-                positions, terms, binds = [], [], []
-                for pos, t in enumerate(lit.args):
-                    if type(t) is Const or t in bound:
-                        positions.append(pos)
-                        terms.append(t)
-                    else:
-                        binds.append((pos, t))
-                acc.append((tuple(positions), tuple(terms), tuple(binds)))
-                bound.update(lit.variables())
-            c.access = acc
-        return acc
-
     def _lookup(self, key: Key, positions: tuple, values: tuple) -> list[tuple]:
         if not positions:
             return self._by_key.get(key, [])
@@ -282,29 +367,29 @@ class DemandGrounder:
             self._index_masks.setdefault(key, []).append(positions)
         return ix.get(values, [])
 
-    def _join(self, c: _Consumer, dpos: int, new_args, delta_sets: dict, delta_index: dict) -> Iterator[dict]:
+    def _join(self, c: _Consumer, dpos: int, new_args, delta_sets: dict, delta_index: dict) -> Iterator[list]:
         """Bindings of ``c``'s body: with ``dpos`` >= 0, literal ``dpos`` from ``new_args``, earlier ones
         from before this round, later ones from all of F; with ``dpos`` = -1, everything from F.  Each body
         literal is demanded (a call) with the bindings known when it is reached."""
-        plan = c.plan
-        lits, keys, checks = plan.lits, plan.keys, plan.checks
-        n = len(lits)
+        plan = c.rule
+        keys = plan.keys
+        n = len(keys)
+        checks = c.checks
         b0 = c.seed
-        for chk in checks[0]:
-            if all(v in b0 for v in chk.variables()) and not holds(chk.substitute(b0)):
-                return
-        if n == 0:
+        if n == 0:  # its built-ins are tested by `_complete`
             yield b0
             return
-        access = self._access(c)
+        if checks[0] and not _builtins_hold(checks[0], b0):
+            return
+        access = c.access
         calls = self._calls
 
-        def cands(i: int, b: dict) -> list:
+        def cands(i: int, b: list) -> list:
             key = keys[i]
-            positions, terms, binds = access[i]
-            values = tuple([t if type(t) is Const else b[t] for t in terms])
+            positions, vals, binds, arity = access[i]
+            values = tuple([x if is_c else b[x] for is_c, x in vals])
             if binds:
-                pat = [None] * len(lits[i].args)
+                pat = [None] * arity
                 for p, v in zip(positions, values):
                     pat[p] = v
                 call = (key, tuple(pat))
@@ -328,71 +413,71 @@ class DemandGrounder:
                     return [a for a in found if a not in ds]
             return list(found)
 
-        stack: list[tuple[int, dict, list, int]] = [(0, b0, cands(0, b0), 0)]
+        stack: list[list] = [[0, b0, cands(0, b0), 0]]
         while stack:
-            i, b, cl, k = stack[-1]
+            frame = stack[-1]
+            i, b, cl, k = frame
             if k >= len(cl):
                 stack.pop()
                 continue
-            stack[-1] = (i, b, cl, k + 1)
+            frame[3] = k + 1
             args = cl[k]
             binds = access[i][2]
             if binds:
-                nb = dict(b)
+                nb = b[:]
                 ok = True
-                for p, v in binds:
-                    val = args[p]
-                    cur = nb.get(v)
-                    if cur is None:
-                        nb[v] = val
-                    elif cur != val:
-                        ok = False
-                        break
+                for p, slot, again in binds:
+                    if again:
+                        if nb[slot] != args[p]:
+                            ok = False
+                            break
+                    else:
+                        nb[slot] = args[p]
                 if not ok:
                     continue
             else:
                 nb = b
-            ok = True
-            for chk in checks[i + 1]:
-                if not holds(chk.substitute(nb)):
-                    ok = False
-                    break
-            if not ok:
+            chk = checks[i + 1]
+            if chk and i + 1 < n and not _builtins_hold(chk, nb):
                 continue
             if i + 1 == n:
                 yield nb
             else:
-                stack.append((i + 1, nb, cands(i + 1, nb), 0))
+                stack.append([i + 1, nb, cands(i + 1, nb), 0])
 
-    def _complete(self, c: _Consumer, binding: dict) -> None:
-        """Bind the variables no body literal binds (from the seed, else over the Herbrand universe)."""
-        plan = c.plan
-        free = [v for v in plan.free_vars if v not in binding]
+    def _complete(self, c: _Consumer, binding: list) -> None:
+        """Bind the slots no body literal binds (over the Herbrand universe) and test the last built-ins."""
+        last = c.checks[-1]
+        free = c.free
         if not free:
-            for bi in plan.free_builtins:
-                if not holds(bi.substitute(binding)):
-                    return
-            self._emit(c, binding)
+            if not last or _builtins_hold(last, binding):
+                self._emit(c, binding)
             return
-        todo: list[tuple[int, dict]] = [(0, binding)]
+        todo: list[tuple[int, list]] = [(0, binding)]
         while todo:
             k, b = todo.pop()
             if k == len(free):
-                if all(holds(bi.substitute(b)) for bi in plan.free_builtins):
+                if not last or _builtins_hold(last, b):
                     self._emit(c, b)
                 continue
-            v = free[k]
-            for const in reversed(self.universe):
-                nb = dict(b)
-                nb[v] = const
+            slot = free[k]
+            for const in reversed(self._universe_values):
+                nb = b[:]
+                nb[slot] = const
                 todo.append((k + 1, nb))
 
     # --- the ground program -----------------------------------------------------------------------
+    def _const(self, v) -> Const:
+        c = self._consts.get((type(v), v))
+        if c is None:
+            c = self._consts[(type(v), v)] = Const(v)
+        return c
+
     def _intern(self, key: Key, args: tuple) -> int:
         m = (key, args)
         i = self._lit_ids.get(m)
         if i is None:
-            i = self.gp.intern(Literal(key[0], args, key[2]))
+            i = self.gp.intern(Literal(key[0], tuple([self._const(v) for v in args]), key[2]))
             self._lit_ids[m] = i
             self._lit_ids[((key[0], key[1], not key[2]), args)] = i + 1
         return i
@@ -415,16 +500,17 @@ class DemandGrounder:
             rule = rules_src[ri]
             body_ids: list[int] = []
             shown = []
+            env = dict(zip(self._vars[ri], binding))
+            get = env.get
             for b in rule.body:
                 if type(b) is Literal:
-                    get = binding.get
-                    bargs = tuple([get(a, a) if type(a) is Var else a for a in b.args])
+                    bargs = tuple([get(a) if type(a) is Var else a.value for a in b.args])
                     lid = self._intern(_key(b), bargs)
                     if lid not in body_ids:
                         body_ids.append(lid)
                     shown.append(gp.literals[lid])
                 else:
-                    shown.append(b.substitute(binding))
+                    shown.append(b.substitute({v: self._const(x) for v, x in env.items()}))
             kind = rule.kind
             if kind is RuleKind.STRICT and not body_ids:
                 kind = RuleKind.FACT
