@@ -66,8 +66,26 @@ class Node:
     defeat: Defeat | None  # how this node's argument defeats its parent (None at the root)
     children: list["Node"] = field(default_factory=list)
     mark: Mark = Mark.UNDEFEATED
-    rejected: list[tuple[Defeat, Rejection]] = field(default_factory=list)
+    # defeaters examined and not admitted: (position in the examined order, defeat, why); see `rejected`
+    refused: list[tuple[int, Defeat, Rejection]] = field(default_factory=list)
     pruned: bool = False  # True if defeaters were left unexplored
+    # below a blocking defeater, the blocking defeaters among the first `examined` ones of `defeats` are
+    # refused too (blocking after blocking) without being looked at one by one
+    defeats: tuple = ()
+    examined: int = 0
+
+    @property
+    def rejected(self) -> list[tuple[Defeat, Rejection]]:
+        """The defeaters examined and not admitted to the line, in the order they were examined."""
+        out = list(self.refused)
+        if self.defeat is not None and self.defeat.kind is DefeatKind.BLOCKING:
+            out += [
+                (i, d, Rejection.BLOCKING_AFTER_BLOCKING)
+                for i, d in enumerate(self.defeats[: self.examined])
+                if d.kind is DefeatKind.BLOCKING
+            ]
+            out.sort(key=lambda t: t[0])
+        return [(d, why) for _, d, why in out]
 
 
 class Dialectic:
@@ -91,6 +109,9 @@ class Dialectic:
         # interfering argument ids) -> Node.
         self._subtrees: dict[tuple, Node] = {}
         self._ordered: dict[int, tuple[Defeat, ...]] = {}
+        self._proper_at: dict[tuple[int, bool], tuple[int, ...]] = {}
+        self._supers: dict[int, list] = {}
+        self._concordant_with: dict[tuple[frozenset[int], int], bool] = {}  # (side's argument ids, argument)
 
     # --- defeat ---------------------------------------------------------------------------------
     def defeaters(self, target: Arg) -> tuple[Defeat, ...]:
@@ -139,6 +160,17 @@ class Dialectic:
             self._ordered[target.id] = got
         return got
 
+    def _positions(self, target: Arg, after_blocking: bool) -> tuple[int, ...]:
+        """Positions in `ordered_defeaters` worth examining: all, or — below a blocking defeater — the
+        proper ones only (a blocking one may not follow a blocking one, Def. 4.7)."""
+        k = (target.id, after_blocking)
+        got = self._proper_at.get(k)
+        if got is None:
+            ordered = self.ordered_defeaters(target)
+            got = tuple(i for i, d in enumerate(ordered) if not after_blocking or d.kind is DefeatKind.PROPER)
+            self._proper_at[k] = got
+        return got
+
     def non_defeaters(self, target: Arg) -> tuple[NotADefeater, ...]:
         self.defeaters(target)
         return self._non_defeaters[target.id]
@@ -170,33 +202,36 @@ class Dialectic:
             meter.add_tree_node()
             return hit
         meter.add_tree_node()
-        top = Node(root, None)
-        # frame: node, line (args), kinds, supporting rules, interfering rules, defeats, next index, key
-        stack: list[list] = [
-            [top, [root], [None], root.rules, frozenset(), self.ordered_defeaters(root), 0, root_key]
-        ]
+        top = Node(root, None, defeats=self.ordered_defeaters(root))
+        # frame: node, line (args), kinds, supporting rules, interfering rules, positions to examine,
+        # next of them, key
+        stack: list[list] = [[top, [root], [None], root.rules, frozenset(), self._positions(root, False), 0, root_key]]
         while stack:
             frame = stack[-1]
-            node, line, kinds, supp, interf, defeats, i, key = frame
+            node, line, kinds, supp, interf, positions, i, key = frame
+            defeats = node.defeats
             if not full and node.children and node.children[-1].mark is Mark.UNDEFEATED:
                 # pruned: one undefeated defeater decides this node
                 node.mark = Mark.DEFEATED
-                node.pruned = i < len(defeats)
+                node.examined = positions[i - 1] + 1
+                node.pruned = node.examined < len(defeats)
                 memo[key] = node
                 stack.pop()
                 continue
-            if i >= len(defeats):
+            if i >= len(positions):
                 node.mark = (
                     Mark.DEFEATED if any(c.mark is Mark.UNDEFEATED for c in node.children) else Mark.UNDEFEATED
                 )
+                node.examined = len(defeats)
                 memo[key] = node
                 stack.pop()
                 continue
             frame[6] = i + 1
-            d = defeats[i]
-            why = self._acceptable(d, line, kinds, supp, interf)
+            at = positions[i]
+            d = defeats[at]
+            why = self._acceptable(d, line, kinds, supp, interf, key)
             if why is not None:
-                node.rejected.append((d, why))
+                node.refused.append((at, d, why))
                 continue
             meter.add_tree_node()
             pos = len(line)
@@ -209,23 +244,48 @@ class Dialectic:
                 ckey = (full, d.attacker.id, d.kind, ksupp, kinterf | {d.attacker.id})
             shared = memo.get(ckey)
             if shared is not None:
-                node.children.append(Node(d.attacker, d, shared.children, shared.mark, shared.rejected, shared.pruned))
+                node.children.append(
+                    Node(d.attacker, d, shared.children, shared.mark, shared.refused, shared.pruned, shared.defeats, shared.examined)
+                )
                 continue
-            child = Node(d.attacker, d)
+            blocking = d.kind is DefeatKind.BLOCKING
+            child = Node(d.attacker, d, defeats=self.ordered_defeaters(d.attacker))
             node.children.append(child)
             stack.append(
-                [child, line + [d.attacker], kinds + [d.kind], nsupp, ninterf, self.ordered_defeaters(d.attacker), 0, ckey]
+                [child, line + [d.attacker], kinds + [d.kind], nsupp, ninterf, self._positions(d.attacker, blocking), 0, ckey]
             )
         return top
 
-    def _acceptable(self, d: Defeat, line: list[Arg], kinds: list, supp: frozenset[int], interf: frozenset[int]):
+    def _containing(self, a: Arg) -> set[int]:
+        """Ids of the arguments built so far of which ``a`` is a sub-argument (itself included); kept up
+        to date as arguments are built, so a sub-argument test against a line is one set intersection."""
+        got = self._supers.get(a.id)
+        every = self.args.all
+        if got is None:
+            got = self._supers[a.id] = [set(), 0]
+        ids, seen = got
+        if seen < len(every):
+            rules = a.rules
+            for x in every[seen:]:
+                if rules <= x.rules:
+                    ids.add(x.id)
+            got[1] = len(every)
+        return ids
+
+    def _acceptable(self, d: Defeat, line: list[Arg], kinds: list, supp: frozenset[int], interf: frozenset[int], key):
         if kinds[-1] is DefeatKind.BLOCKING and d.kind is DefeatKind.BLOCKING:
             return Rejection.BLOCKING_AFTER_BLOCKING
         a = d.attacker
-        for earlier in line:
-            if a.rules <= earlier.rules:
-                return Rejection.SUB_ARGUMENT
-        side = supp if len(line) % 2 == 0 else interf
-        if not self.concordant(side | a.rules):
+        got = self._supers.get(a.id)
+        within = got[0] if got is not None and got[1] == len(self.args.all) else self._containing(a)
+        _, _, _, ksupp, kinterf = key  # the ids of the line's arguments, by side
+        if not within.isdisjoint(ksupp) or not within.isdisjoint(kinterf):
+            return Rejection.SUB_ARGUMENT
+        side, kside = (supp, ksupp) if len(line) % 2 == 0 else (interf, kinterf)
+        ck = (kside, a.id)
+        ok = self._concordant_with.get(ck)
+        if ok is None:
+            ok = self._concordant_with[ck] = self.concordant(side | a.rules)
+        if not ok:
             return Rejection.NOT_CONCORDANT
         return None
