@@ -33,7 +33,7 @@ from typing import Iterable, Iterator
 
 from .builtins import holds
 from .errors import BudgetExceeded
-from .grounding import GroundProgram, GroundRule, Key, _key, herbrand_universe, signatures
+from .grounding import GroundProgram, GroundRule, Key, _key, herbrand_universe, keep_instance, signatures
 from .program import Program
 from .terms import Builtin, BuiltinOp, Const, Literal, Rule, RuleKind, Var
 
@@ -221,7 +221,7 @@ class DemandGrounder:
         self._facts_emitted: set[int] = set()
         self._pending: list[tuple[int, dict | None, Key, tuple]] = []  # instances to materialize
         self._lit_ids: dict[tuple[Key, tuple], int] = {}
-        self._seen_rules: set = set()
+        self._seen_rules: dict = {}  # (kind, head, body set) -> rule id (-1: a fact)
         self.instances = 0
         self._round = 0
 
@@ -488,13 +488,14 @@ class DemandGrounder:
         self._pending = []
         grew = bool(pending)
         rules_src = self._rules
+        first_id = len(gp.rules)  # rules of this batch may still give way to a canonical twin
         for ri, binding, key, args in pending:
             hid = self._intern(key, args)
             gp.derivable.add(hid)
             if binding is None:  # a ground fact
                 ident = (RuleKind.FACT, hid, frozenset())
                 if ident not in self._seen_rules:
-                    self._seen_rules.add(ident)
+                    self._seen_rules[ident] = -1
                     gp.facts.append(hid)
                 continue
             rule = rules_src[ri]
@@ -515,14 +516,15 @@ class DemandGrounder:
             if kind is RuleKind.STRICT and not body_ids:
                 kind = RuleKind.FACT
             ident = (kind, hid, frozenset(body_ids))
-            if ident in self._seen_rules:
-                continue
-            self._seen_rules.add(ident)
             if kind is RuleKind.FACT:
-                gp.facts.append(hid)
+                if ident not in self._seen_rules:
+                    self._seen_rules[ident] = -1
+                    gp.facts.append(hid)
                 continue
             display = Rule(gp.literals[hid], tuple(shown), rule.kind, rule.label, rule.position)
             gr = GroundRule(len(gp.rules), hid, tuple(body_ids), kind, display, ri)
+            if not keep_instance(gp, self._seen_rules, ident, gr, first_id):
+                continue
             gp.rules.append(gr)
             if kind is RuleKind.STRICT:
                 gp.strict_by_head.setdefault(hid, []).append(gr.id)

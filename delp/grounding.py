@@ -112,6 +112,28 @@ class GroundProgram:
         return [r for r in self.rules if r.kind is RuleKind.DEFEASIBLE]
 
 
+def instance_key(source_index: int, body: tuple) -> tuple:
+    """The canonical choice among ground instances of rules that coincide (same kind, head and set of body
+    literals, e.g. ``r(b) -< s(a, b), s(b, b)`` from Y, Z = a, b or b, a): the first program rule, then
+    the body in canonical literal order.  Both groundings keep the same one, whatever order they find
+    them in."""
+    return (source_index, tuple(b.sort_key() if type(b) is Literal else (chr(0x10FFFF), str(b)) for b in body))
+
+
+def keep_instance(gp: "GroundProgram", seen: dict, ident, gr: "GroundRule", first_id: int = 0) -> bool:
+    """Record ``gr`` unless an instance with the same ``ident`` is kept already; of two, keep the
+    canonical one (`instance_key`), in place.  Returns True if ``gr`` is new (to be appended)."""
+    rid = seen.get(ident)
+    if rid is None:
+        seen[ident] = gr.id
+        return True
+    if rid >= first_id and rid >= 0:
+        old = gp.rules[rid]
+        if instance_key(gr.source_index, gr.display.body) < instance_key(old.source_index, old.display.body):
+            gp.rules[rid] = GroundRule(rid, gr.head, gr.body, gr.kind, gr.display, gr.source_index)
+    return False
+
+
 def herbrand_universe(program: Program) -> tuple[Const, ...]:
     """Every constant of the program, in order of first appearance."""
     seen: dict[Const, None] = {}
@@ -276,7 +298,7 @@ def ground(program: Program, max_rules: int = 2_000_000, strict_only: bool = Fal
         _Plan(i, r) for i, r in enumerate(program.rules) if not (strict_only and r.kind is RuleKind.DEFEASIBLE)
     ]
     instances: list[tuple[_Plan, dict, Literal]] = []
-    seen_rules: set = set()
+    seen_rules: dict = {}
     delta: dict[Key, set] = {}
 
     def emit(plan: _Plan, binding: dict) -> None:
@@ -335,9 +357,11 @@ def ground(program: Program, max_rules: int = 2_000_000, strict_only: bool = Fal
         if kind is RuleKind.STRICT and not body_lits:
             kind = RuleKind.FACT  # `p <- X = a.` once ground: a fact
         ident = (kind, hid, frozenset(body_lits))
-        if ident in seen_rules:
+        if kind is RuleKind.FACT:
+            if ident not in seen_rules:
+                seen_rules[ident] = -1
+                gp.facts.append(hid)
             continue
-        seen_rules.add(ident)
         display = Rule(
             head,
             tuple(ground_lits[id(b)] if id(b) in ground_lits else b.substitute(binding) for b in rule.body),
@@ -345,10 +369,9 @@ def ground(program: Program, max_rules: int = 2_000_000, strict_only: bool = Fal
             rule.label,
             rule.position,
         )
-        if kind is RuleKind.FACT:
-            gp.facts.append(hid)
-            continue
         gr = GroundRule(len(gp.rules), hid, tuple(body_lits), kind, display, plan.index)
+        if not keep_instance(gp, seen_rules, ident, gr):
+            continue
         gp.rules.append(gr)
         if kind is RuleKind.STRICT:
             gp.strict_by_head.setdefault(hid, []).append(gr.id)
