@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from enum import Enum
+from typing import Callable
 
 from .dialectic import DefeatKind, Mark, Rejection
 from .grounding import GroundRule
@@ -33,19 +34,52 @@ class Step:
     premises: tuple[Literal, ...]
 
 
-@dataclass(frozen=True, slots=True, eq=False)
 class Argument:
     """⟨A, h⟩: ``rules`` are the defeasible rules of A (top-down along the derivation), ``conclusion`` h.
 
     ``key`` is the engine's identity for the argument (stable within one `Reasoner`); two arguments are
     equal iff they have the same rules and conclusion.  ``derivation`` lists every step of the derivation
     of h from Π ∪ A, premises before conclusions (strict rules and facts included).
+
+    Immutable.  ``rules`` and ``derivation`` are worked out on first use (an answer lists every argument
+    it considered; most callers only read its status).
     """
 
-    key: int
-    conclusion: Literal
-    rules: tuple[GroundRule, ...]
-    derivation: tuple[Step, ...]
+    __slots__ = ("key", "conclusion", "rule_ids", "_rules", "_derivation", "_build")
+
+    def __init__(
+        self,
+        key: int,
+        conclusion: Literal,
+        rule_ids: frozenset[int],
+        build: Callable[[], tuple[tuple[GroundRule, ...], tuple["Step", ...]]],
+    ) -> None:
+        object.__setattr__(self, "key", key)
+        object.__setattr__(self, "conclusion", conclusion)
+        object.__setattr__(self, "rule_ids", rule_ids)
+        object.__setattr__(self, "_rules", None)
+        object.__setattr__(self, "_derivation", None)
+        object.__setattr__(self, "_build", build)
+
+    def __setattr__(self, name: str, value: object) -> None:
+        raise AttributeError(f"Argument is immutable (cannot set {name})")
+
+    def _ensure(self) -> None:
+        if self._rules is None:
+            rules, steps = self._build()
+            object.__setattr__(self, "_rules", rules)
+            object.__setattr__(self, "_derivation", steps)
+            object.__setattr__(self, "_build", None)
+
+    @property
+    def rules(self) -> tuple[GroundRule, ...]:
+        self._ensure()
+        return self._rules
+
+    @property
+    def derivation(self) -> tuple["Step", ...]:
+        self._ensure()
+        return self._derivation
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Argument) and self._ident() == other._ident()
@@ -54,11 +88,14 @@ class Argument:
         return hash(self._ident())
 
     def _ident(self):
-        return (self.conclusion, frozenset(r.id for r in self.rules))
+        return (self.conclusion, self.rule_ids)
+
+    def __repr__(self) -> str:
+        return f"Argument(key={self.key}, conclusion={self.conclusion}, rules={sorted(self.rule_ids)})"
 
     @property
     def is_strict(self) -> bool:
-        return not self.rules
+        return not self.rule_ids
 
     def __str__(self) -> str:
         rules = "; ".join(str(r) for r in self.rules)

@@ -47,6 +47,8 @@ class GeneralizedSpecificity:
         self._nt: dict[int, Family] = {}
         self._cache: dict[tuple[int, int], bool] = {}
         self._activates: dict[tuple[int, frozenset[int]], bool] = {}
+        self._shapes: dict[int, tuple[tuple[int, ...], frozenset[int]]] = {}
+        self._ancestors: dict[int, frozenset[int]] = {}  # strict ancestors over Π_G (no facts)
         self.comparisons = 0
 
     def sync(self) -> None:
@@ -123,14 +125,59 @@ class GeneralizedSpecificity:
         return out
 
     def _trivially(self, h: frozenset[int], lit: int) -> bool:
-        return lit in h or lit in self.strict_only.extend(h)
+        """Does Π_G ∪ H derive ``lit``?  Not if no member of H is a strict ancestor of it."""
+        if lit in h:
+            return True
+        if self._strict_ancestors(lit).isdisjoint(h):
+            return False
+        return lit in self.strict_only.extend(h)
 
     def _activated(self, h: frozenset[int], a: Arg) -> bool:
         key = (a.id, h)
         got = self._activates.get(key)
         if got is None:
-            got = a.conclusion in h or a.conclusion in self.strict_only.extend(h, a.rules)
-            self._activates[key] = got
+            got = self._activates[key] = self._activates_now(h, a)
+        return got
+
+    def _activates_now(self, h: frozenset[int], a: Arg) -> bool:
+        """Does Π_G ∪ H ∪ A derive A's conclusion?  Two shortcuts before the exact closure: if every body
+        literal A takes from outside (its *leaves*) follows from Π_G ∪ H and A's rules conclude it, yes;
+        if some leaf has no strict ancestor in H nor among A's heads, nothing can derive it: no."""
+        c = a.conclusion
+        if c in h:
+            return True
+        leaves, heads = self._shape(a)
+        closed = None
+        for b in leaves:
+            if b in h:
+                continue
+            if closed is None:
+                closed = self.strict_only.extend(h)
+            if b in closed:
+                continue
+            anc = self._strict_ancestors(b)
+            if anc.isdisjoint(h) and anc.isdisjoint(heads):
+                return False
+            break
+        else:
+            if c in heads:
+                return True
+        return c in self.strict_only.extend(h, a.rules)
+
+    def _shape(self, a: Arg) -> tuple[tuple[int, ...], frozenset[int]]:
+        """A's leaves (body literals of its rules that none of its rules concludes) and its heads."""
+        got = self._shapes.get(a.id)
+        if got is None:
+            rules = self.gp.rules
+            heads = frozenset(rules[r].head for r in a.rules)
+            leaves = tuple(dict.fromkeys(b for r in a.rules for b in rules[r].body if b not in heads))
+            got = self._shapes[a.id] = (leaves, heads)
+        return got
+
+    def _strict_ancestors(self, l: int) -> frozenset[int]:
+        got = self._ancestors.get(l)
+        if got is None:
+            got = self._ancestors[l] = self.strict_only.strict_ancestors((l,))
         return got
 
     def at_least(self, a: Arg, b: Arg) -> bool:

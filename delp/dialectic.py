@@ -88,6 +88,34 @@ class Node:
         return [(d, why) for _, d, why in out]
 
 
+import os
+ORDER = os.environ.get("DELP_LAZY_ORDER", "attackers")
+
+
+class _Lazy:
+    """Counter-arguments grouped by attacker, classified into defeaters on demand (``done``)."""
+
+    __slots__ = ("groups", "next", "done", "group_of")
+
+    def __init__(self, groups: list) -> None:
+        self.groups = groups
+        self.next = 0
+        self.done: list[Defeat] = []
+        self.group_of: list[int] = []  # for each defeater in ``done``, the index of its group
+
+
+def _done(seq):
+    return seq.done if type(seq) is _Lazy else seq
+
+
+def _more(seq, cursor: int) -> bool:
+    """Do counter-arguments remain after the defeater at position ``cursor - 1``?  (For a lazy sequence:
+    attackers after its own, classified or not — so the answer does not depend on earlier searches.)"""
+    if type(seq) is _Lazy:
+        return seq.group_of[cursor - 1] + 1 < len(seq.groups)
+    return cursor < len(seq)
+
+
 class Dialectic:
     def __init__(
         self,
@@ -109,8 +137,10 @@ class Dialectic:
         # interfering argument ids) -> Node.
         self._subtrees: dict[tuple, Node] = {}
         self._ordered: dict[int, tuple[Defeat, ...]] = {}
-        self._proper_at: dict[tuple[int, bool], tuple[int, ...]] = {}
+        self._lazy: dict[int, _Lazy] = {}
+        self._attackers: dict[int, int] = {}
         self._supers: dict[int, list] = {}
+        self._proper_count: dict[int, int] = {}
         self._concordant_with: dict[tuple[frozenset[int], int], bool] = {}  # (side's argument ids, argument)
 
     # --- defeat ---------------------------------------------------------------------------------
@@ -151,24 +181,20 @@ class Dialectic:
         if got is None:
 
             def replies(d: Defeat) -> int:
-                ds = self.defeaters(d.attacker)
                 if d.kind is DefeatKind.BLOCKING:
-                    return sum(1 for x in ds if x.kind is DefeatKind.PROPER)
-                return len(ds)
+                    return self._n_proper(d.attacker)
+                return len(self.defeaters(d.attacker))
 
             got = tuple(sorted(self.defeaters(target), key=replies))
             self._ordered[target.id] = got
         return got
 
-    def _positions(self, target: Arg, after_blocking: bool) -> tuple[int, ...]:
-        """Positions in `ordered_defeaters` worth examining: all, or — below a blocking defeater — the
-        proper ones only (a blocking one may not follow a blocking one, Def. 4.7)."""
-        k = (target.id, after_blocking)
-        got = self._proper_at.get(k)
+    def _n_proper(self, target: Arg) -> int:
+        got = self._proper_count.get(target.id)
         if got is None:
-            ordered = self.ordered_defeaters(target)
-            got = tuple(i for i, d in enumerate(ordered) if not after_blocking or d.kind is DefeatKind.PROPER)
-            self._proper_at[k] = got
+            got = self._proper_count[target.id] = sum(
+                1 for x in self.defeaters(target) if x.kind is DefeatKind.PROPER
+            )
         return got
 
     def non_defeaters(self, target: Arg) -> tuple[NotADefeater, ...]:
@@ -202,33 +228,31 @@ class Dialectic:
             meter.add_tree_node()
             return hit
         meter.add_tree_node()
-        top = Node(root, None, defeats=self.ordered_defeaters(root))
-        # frame: node, line (args), kinds, supporting rules, interfering rules, positions to examine,
-        # next of them, key
-        stack: list[list] = [[top, [root], [None], root.rules, frozenset(), self._positions(root, False), 0, root_key]]
+        top = Node(root, None)
+        # frame: node, line (args), kinds, supporting rules, interfering rules, defeat sequence, cursor, key
+        stack: list[list] = [[top, [root], [None], root.rules, frozenset(), self._sequence(root, full), 0, root_key]]
+        top.defeats = _done(stack[0][5])
         while stack:
             frame = stack[-1]
-            node, line, kinds, supp, interf, positions, i, key = frame
-            defeats = node.defeats
+            node, line, kinds, supp, interf, seq, cursor, key = frame
             if not full and node.children and node.children[-1].mark is Mark.UNDEFEATED:
                 # pruned: one undefeated defeater decides this node
                 node.mark = Mark.DEFEATED
-                node.examined = positions[i - 1] + 1
-                node.pruned = node.examined < len(defeats)
+                node.examined = cursor
+                node.pruned = _more(seq, cursor)
                 memo[key] = node
                 stack.pop()
                 continue
-            if i >= len(positions):
+            at, d = self._next(seq, cursor, kinds[-1] is DefeatKind.BLOCKING)
+            if d is None:
                 node.mark = (
                     Mark.DEFEATED if any(c.mark is Mark.UNDEFEATED for c in node.children) else Mark.UNDEFEATED
                 )
-                node.examined = len(defeats)
+                node.examined = at
                 memo[key] = node
                 stack.pop()
                 continue
-            frame[6] = i + 1
-            at = positions[i]
-            d = defeats[at]
+            frame[6] = at + 1
             why = self._acceptable(d, line, kinds, supp, interf, key)
             if why is not None:
                 node.refused.append((at, d, why))
@@ -248,13 +272,80 @@ class Dialectic:
                     Node(d.attacker, d, shared.children, shared.mark, shared.refused, shared.pruned, shared.defeats, shared.examined)
                 )
                 continue
-            blocking = d.kind is DefeatKind.BLOCKING
-            child = Node(d.attacker, d, defeats=self.ordered_defeaters(d.attacker))
+            cseq = self._sequence(d.attacker, full)
+            child = Node(d.attacker, d, defeats=_done(cseq))
             node.children.append(child)
-            stack.append(
-                [child, line + [d.attacker], kinds + [d.kind], nsupp, ninterf, self._positions(d.attacker, blocking), 0, ckey]
-            )
+            stack.append([child, line + [d.attacker], kinds + [d.kind], nsupp, ninterf, cseq, 0, ckey])
         return top
+
+    # --- the order of exploration -----------------------------------------------------------------
+    def _sequence(self, target: Arg, full: bool):
+        """The defeaters of ``target`` as the tree search meets them.  A full tree takes them all, in
+        `ordered_defeaters` order.  The pruned search classifies counter-arguments one attacker at a time,
+        as it needs them (`_Lazy`): a node settled by its first undefeated defeater costs no comparison
+        with the attackers after it."""
+        if full:
+            return self.ordered_defeaters(target)
+        got = self._lazy.get(target.id)
+        if got is None:
+            groups: dict[int, tuple[Arg, list[Arg]]] = {}
+            for attacker, sub in self.conflicts.counter_arguments(target):
+                g = groups.get(attacker.id)
+                if g is None:
+                    groups[attacker.id] = (attacker, [sub])
+                else:
+                    g[1].append(sub)
+            order = list(groups.values())
+            if ORDER == "attackers":
+                order.sort(key=lambda g: self._n_attackers(g[0]))
+            got = self._lazy[target.id] = _Lazy(order)
+        return got
+
+    def _n_attackers(self, a: Arg) -> int:
+        """How many arguments counter-argue ``a``: a cheap bound on its possible replies."""
+        got = self._attackers.get(a.id)
+        if got is None:
+            got = self._attackers[a.id] = len({x.id for x, _ in self.conflicts.counter_arguments(a)})
+        return got
+
+    def _next(self, seq, cursor: int, after_blocking: bool) -> tuple[int, Defeat | None]:
+        """The first defeater at or after ``cursor`` that may follow the node (below a blocking defeater,
+        proper ones only: Def. 4.7), with its position; (position reached, None) when there is none."""
+        if type(seq) is _Lazy:
+            done = seq.done
+            while True:
+                while cursor >= len(done):
+                    if seq.next >= len(seq.groups):
+                        return cursor, None
+                    attacker, subs = seq.groups[seq.next]
+                    seq.next += 1
+                    d = self._classify(attacker, subs)
+                    if d is not None:
+                        done.append(d)
+                        seq.group_of.append(seq.next - 1)
+                d = done[cursor]
+                if not after_blocking or d.kind is DefeatKind.PROPER:
+                    return cursor, d
+                cursor += 1
+        n = len(seq)
+        while cursor < n:
+            d = seq[cursor]
+            if not after_blocking or d.kind is DefeatKind.PROPER:
+                return cursor, d
+            cursor += 1
+        return cursor, None
+
+    def _classify(self, attacker: Arg, subs: list[Arg]) -> Defeat | None:
+        """As `defeaters` does for one attacker: proper at its first sub-argument it beats, else blocking at
+        the first one it is incomparable with, else no defeater."""
+        better = self.criterion.better
+        blocking = None
+        for sub in subs:
+            if better(attacker, sub):
+                return Defeat(attacker, DefeatKind.PROPER, sub)
+            if blocking is None and not better(sub, attacker):
+                blocking = sub
+        return Defeat(attacker, DefeatKind.BLOCKING, blocking) if blocking is not None else None
 
     def _containing(self, a: Arg) -> set[int]:
         """Ids of the arguments built so far of which ``a`` is a sub-argument (itself included); kept up
@@ -276,11 +367,17 @@ class Dialectic:
         if kinds[-1] is DefeatKind.BLOCKING and d.kind is DefeatKind.BLOCKING:
             return Rejection.BLOCKING_AFTER_BLOCKING
         a = d.attacker
-        got = self._supers.get(a.id)
-        within = got[0] if got is not None and got[1] == len(self.args.all) else self._containing(a)
         _, _, _, ksupp, kinterf = key  # the ids of the line's arguments, by side
-        if not within.isdisjoint(ksupp) or not within.isdisjoint(kinterf):
-            return Rejection.SUB_ARGUMENT
+        if len(line) < 12:
+            rules = a.rules
+            for earlier in line:
+                if rules <= earlier.rules:
+                    return Rejection.SUB_ARGUMENT
+        else:  # long lines: one set intersection with the arguments that contain ``a``
+            got = self._supers.get(a.id)
+            within = got[0] if got is not None and got[1] == len(self.args.all) else self._containing(a)
+            if not within.isdisjoint(ksupp) or not within.isdisjoint(kinterf):
+                return Rejection.SUB_ARGUMENT
         side, kside = (supp, ksupp) if len(line) % 2 == 0 else (interf, kinterf)
         ck = (kside, a.id)
         ok = self._concordant_with.get(ck)

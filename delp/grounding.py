@@ -69,6 +69,7 @@ class GroundProgram:
     signatures: frozenset[tuple[str, int]] = frozenset()
     # canonical order keys, independent of the order of grounding (so of the queries asked before)
     sort_keys: list[tuple] = field(default_factory=list)
+    _rule_keys: dict[int, tuple] = field(default_factory=dict)
 
     def intern(self, lit: Literal) -> int:
         i = self.index.get(lit)
@@ -97,8 +98,11 @@ class GroundProgram:
         """A ground rule's place in the canonical order: the program rule it instantiates, then its head
         and body literals in canonical order."""
         r = self.rules[rid]
-        k = self.sort_keys
-        return (r.source_index, k[r.head], tuple(k[b] for b in r.body))
+        got = self._rule_keys.get(rid)
+        if got is None or got[0] is not r:
+            k = self.sort_keys
+            got = self._rule_keys[rid] = (r, (r.source_index, k[r.head], tuple(k[b] for b in r.body)))
+        return got[1]
 
     def sorted_literals(self, ids) -> list[int]:
         return sorted(ids, key=self.sort_keys.__getitem__)

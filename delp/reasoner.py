@@ -37,7 +37,8 @@ def natural_key(c: Const) -> tuple:
     return (1, tuple((0, int(p)) if p.isdigit() else (1, p) for p in parts if p != ""))
 
 
-GROUNDINGS = ("demand", "full")
+GROUNDINGS = ("auto", "demand", "full")
+AUTO_FULL_LIMIT = 4_000  # ground rule instances up to which "auto" grounds the whole program at once
 
 
 class Reasoner:
@@ -48,11 +49,13 @@ class Reasoner:
         program: Program,
         criterion: str = "specificity",
         budget: Budget | None = None,
-        grounding: str = "demand",
+        grounding: str = "auto",
     ) -> None:
-        """``grounding``: ``"demand"`` (default) grounds, query by query, only what each query can reach
-        (`delp.demand`); ``"full"`` grounds the whole program at once (`delp.grounding`).  Both give the
-        same answers; ``"full"`` makes `gp` the whole ground program (for listing it)."""
+        """``grounding``: ``"full"`` grounds the whole program when loading (`delp.grounding`);
+        ``"demand"`` grounds, query by query, only what each query can reach (`delp.demand`); ``"auto"``
+        (the default) grounds in full if the whole program has at most `AUTO_FULL_LIMIT` ground rule
+        instances, and on demand otherwise.  All give the same answers and explanations; after loading,
+        `grounding` says which was used.  With ``"full"``, `gp` is the whole ground program."""
         if criterion not in CRITERIA:
             raise QueryError(f"unknown comparison criterion {criterion!r}; choose one of: {', '.join(CRITERIA)}")
         if grounding not in GROUNDINGS:
@@ -60,11 +63,19 @@ class Reasoner:
         self.program = program
         self.budget = budget or Budget()
         self.meter = Meter(self.budget)
-        self.grounding = grounding
         self._grounder: DemandGrounder | None = None
         self._full: GroundProgram | None = None
+        full: GroundProgram | None = None
         if grounding == "full":
-            self.gp: GroundProgram = ground(program, self.budget.max_ground_rules)
+            full = ground(program, self.budget.max_ground_rules)
+        elif grounding == "auto":
+            try:
+                full = ground(program, min(AUTO_FULL_LIMIT, self.budget.max_ground_rules))
+            except BudgetExceeded:
+                full = None  # too large to ground whole: on demand
+        self.grounding = "full" if full is not None else "demand"
+        if full is not None:
+            self.gp: GroundProgram = full
             self.closure = Closure(self.gp)
             clash = self.closure.contradiction()
             if clash is not None:
@@ -238,21 +249,25 @@ class Reasoner:
     def public(self, a: Arg) -> Argument:
         got = self._public.get(a.id)
         if got is None:
-            steps = self._derivation(a)
-            seen: set[int] = set()
-            ordered: list[GroundRule] = []
-            # top-down: walk the steps from the conclusion back to the premises
-            for st in reversed(steps):
-                r = st.rule
-                if r is not None and r.kind is RuleKind.DEFEASIBLE and r.id not in seen:
-                    seen.add(r.id)
-                    ordered.append(r)
-            for rid in sorted(a.rules, key=self.gp.rule_key):  # safety: every rule of A appears (minimality guarantees it)
-                if rid not in seen:
-                    ordered.append(self.gp.rules[rid])
-            got = Argument(a.id, self.gp.lit(a.conclusion), tuple(ordered), tuple(steps))
+            got = Argument(a.id, self.gp.lit(a.conclusion), a.rules, lambda: self._view(a))
             self._public[a.id] = got
         return got
+
+    def _view(self, a: Arg) -> tuple[tuple[GroundRule, ...], tuple[Step, ...]]:
+        """An argument's rules, top-down along its derivation, and the derivation's steps."""
+        steps = self._derivation(a)
+        seen: set[int] = set()
+        ordered: list[GroundRule] = []
+        # top-down: walk the steps from the conclusion back to the premises
+        for st in reversed(steps):
+            r = st.rule
+            if r is not None and r.kind is RuleKind.DEFEASIBLE and r.id not in seen:
+                seen.add(r.id)
+                ordered.append(r)
+        for rid in sorted(a.rules, key=self.gp.rule_key):  # safety: every rule of A appears (minimality guarantees it)
+            if rid not in seen:
+                ordered.append(self.gp.rules[rid])
+        return tuple(ordered), tuple(steps)
 
     def _derivation(self, a: Arg) -> list[Step]:
         gp, base = self.gp, self.closure.base

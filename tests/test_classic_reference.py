@@ -218,6 +218,7 @@ HAND: dict[str, RefProgram] = {
     "circular.delp": None,
     "concordance.delp": None,
     "subargument_repetition.delp": None,
+    "indirect_consistency.delp": None,
     # cold -< winter and ~surf <- ill never fire; they are kept because the
     # file is ground and cold / ill are queried or in the language.
     "priorities.delp": None,

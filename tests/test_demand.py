@@ -117,7 +117,7 @@ def test_paper_programs_explain_alike_in_both_modes():
     for path in sorted((PROGRAMS / "paper").glob("example*.delp")):
         prog = Program.from_files([path])
         qs = [f"choose(box{i})" for i in range(1, 6)]
-        got = [canonical(Reasoner(prog).query(q, explain=True, full=True)) for q in qs]
+        got = [canonical(Reasoner(prog, grounding="demand").query(q, explain=True, full=True)) for q in qs]
         want = [canonical(Reasoner(prog, grounding="full").query(q, explain=True, full=True)) for q in qs]
         assert got == want, path.name
 
@@ -126,7 +126,7 @@ def test_head_only_variables_take_the_value_the_query_gives():
     # rule (31)'s shape: O occurs only in the head.  Full grounding ranges O over every constant (5 here);
     # a query about one O grounds the rule for that O alone (its complement's rule likewise).
     text = "box(b1). box(b2). robot(k1). robot(k2). store(s). ~near(X, Y, O) -< box(X), box(Y)."
-    r = Reasoner(Program.from_text(text))
+    r = Reasoner(Program.from_text(text), grounding="demand")
     assert r.query("~near(b1, b2, k1)").status.value == "YES"
     heads = {str(g.display.head) for g in r.gp.rules}
     assert heads == {"~near(b1, b2, k1)"}
@@ -146,7 +146,7 @@ def test_a_contradictory_strict_part_is_reported_even_if_no_query_reaches_it():
 
 def test_growth_keeps_earlier_answers():
     # a later query grows the ground program; asking the first query again gives the same answer object
-    r = Reasoner(Program.from_files([PROGRAMS / "paper" / "example2.delp"]))
+    r = Reasoner(Program.from_files([PROGRAMS / "paper" / "example2.delp"]), grounding="demand")
     first = canonical(r.query("choose(box1)", explain=True))
     n = len(r.gp.rules)
     r.query("choose(box2)")

@@ -36,11 +36,15 @@ def test_a_literal_and_its_complement_are_never_both_warranted(cls):
 
 @SETTINGS
 @given(clauses())
-def test_warranted_literals_are_jointly_consistent_with_pi(cls):
+def test_each_warranted_literal_is_consistent_with_pi(cls):
+    # A warranted literal has an argument A with Π ∪ A non-contradictory (Def. 3.1), so Π ∪ {h} is
+    # non-contradictory.  (Jointly, the warranted literals need not be: programs/classic/
+    # indirect_consistency.delp is a counterexample the definitions allow.)
     r = build(cls)
-    warranted = [r.gp.index[r.parse(l)] for l, a in answers(r).items() if a is Status.YES and r.parse(l) in r.gp.index]
-    closure = r.closure.extend(warranted)
-    assert r.closure.is_consistent(closure)
+    for l, a in answers(r).items():
+        if a is Status.YES:
+            lid = r.gp.index[r.parse(l)]
+            assert r.closure.is_consistent(r.closure.extend([lid]))
 
 
 @SETTINGS
