@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import gc
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
+from typing import Iterator
 
 from .errors import BudgetExceeded
 
@@ -60,3 +63,19 @@ class Meter:
             raise BudgetExceeded("dialectical-tree nodes per query", self.budget.max_tree_nodes, "raise --max-tree-nodes")
         if self.tree_nodes & 255 == 0:
             self.tick_time()
+
+
+@contextmanager
+def no_cyclic_gc() -> Iterator[None]:
+    """Pause Python's cyclic garbage collector around one engine call (grounding, a query).
+
+    The engine allocates millions of small acyclic objects (tuples, frozensets, dicts) that reference
+    counting frees; the cyclic collector, triggered by allocation counts, would scan them over and over —
+    about 40% of a large grounding.  It is switched back on (if it was on) when the call ends."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()

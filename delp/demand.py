@@ -192,6 +192,7 @@ class DemandGrounder:
         self._strict_by_body: dict[Key, list[tuple[_Compiled, int]]] = {}
         self._rules: list[Rule] = list(program.rules)
         self._vars: dict[int, tuple[Var, ...]] = {}
+        self._body_terms: dict[int, tuple] = {}  # rule index -> (key, compiled terms) per body literal
         for i, r in enumerate(program.rules):
             if r.kind is RuleKind.FACT and r.head.is_ground:
                 k = _key(r.head)
@@ -202,6 +203,7 @@ class DemandGrounder:
                 continue
             plan = _Compiled(i, r)
             self._vars[i] = plan.vars
+            self._body_terms[i] = tuple(zip(plan.keys, plan.lits))
             self._plans_by_head.setdefault(plan.head_key, []).append(plan)
             if r.kind is RuleKind.STRICT:
                 for pos, k in enumerate(plan.keys):
@@ -467,6 +469,22 @@ class DemandGrounder:
                 todo.append((k + 1, nb))
 
     # --- the ground program -----------------------------------------------------------------------
+    def _shower(self, rule: Rule, vs: tuple, binding: tuple, hid: int):
+        """A function building the ground rule as written (for display), on first use."""
+
+        def show() -> Rule:
+            env = {v: self._const(x) for v, x in zip(vs, binding)}
+            gp = self.gp
+            shown = []
+            for b in rule.body:
+                if type(b) is Literal:
+                    shown.append(gp.literals[self._intern(_key(b), tuple([x.value for x in b.substitute(env).args]))])
+                else:
+                    shown.append(b.substitute(env))
+            return Rule(gp.literals[hid], tuple(shown), rule.kind, rule.label, rule.position)
+
+        return show
+
     def _const(self, v) -> Const:
         c = self._consts.get((type(v), v))
         if c is None:
@@ -500,18 +518,11 @@ class DemandGrounder:
                 continue
             rule = rules_src[ri]
             body_ids: list[int] = []
-            shown = []
-            env = dict(zip(self._vars[ri], binding))
-            get = env.get
-            for b in rule.body:
-                if type(b) is Literal:
-                    bargs = tuple([get(a) if type(a) is Var else a.value for a in b.args])
-                    lid = self._intern(_key(b), bargs)
-                    if lid not in body_ids:
-                        body_ids.append(lid)
-                    shown.append(gp.literals[lid])
-                else:
-                    shown.append(b.substitute({v: self._const(x) for v, x in env.items()}))
+            vs = self._vars[ri]
+            for lk, terms in self._body_terms[ri]:
+                lid = self._intern(lk, tuple([x if is_c else binding[x] for is_c, x in terms]))
+                if lid not in body_ids:
+                    body_ids.append(lid)
             kind = rule.kind
             if kind is RuleKind.STRICT and not body_ids:
                 kind = RuleKind.FACT
@@ -521,8 +532,9 @@ class DemandGrounder:
                     self._seen_rules[ident] = -1
                     gp.facts.append(hid)
                 continue
-            display = Rule(gp.literals[hid], tuple(shown), rule.kind, rule.label, rule.position)
-            gr = GroundRule(len(gp.rules), hid, tuple(body_ids), kind, display, ri)
+            gr = GroundRule(
+                len(gp.rules), hid, tuple(body_ids), kind, self._shower(rule, vs, binding, hid), ri, rule.label
+            )
             if not keep_instance(gp, self._seen_rules, ident, gr, first_id):
                 continue
             gp.rules.append(gr)

@@ -15,7 +15,7 @@ The result is a `GroundProgram`: literals interned as integers (with their compl
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Iterator
+from typing import Callable, Iterator
 
 from .builtins import holds
 from .errors import BudgetExceeded
@@ -25,24 +25,57 @@ from .terms import Builtin, Const, Literal, Rule, RuleKind, Var
 Key = tuple[str, int, bool]  # predicate, arity, negated
 
 
-@dataclass(frozen=True, slots=True)
 class GroundRule:
-    """One ground instance of a program rule.
+    """One ground instance of a program rule (immutable).
 
     ``body`` holds the literal ids the rule needs (true built-ins removed, duplicates removed, source
-    order kept); ``display`` is the ground rule as the user wrote it (built-ins included).
+    order kept); ``display`` is the ground rule as the user wrote it (built-ins included), built on first
+    use when the grounder passes a function for it (most ground rules are never printed).
     """
 
-    id: int
-    head: int
-    body: tuple[int, ...]
-    kind: RuleKind
-    display: Rule
-    source_index: int
+    __slots__ = ("id", "head", "body", "kind", "source_index", "label", "_display")
+
+    def __init__(
+        self,
+        id: int,
+        head: int,
+        body: tuple[int, ...],
+        kind: RuleKind,
+        display: "Rule | Callable[[], Rule]",
+        source_index: int,
+        label: str | None = None,
+    ) -> None:
+        set_ = object.__setattr__
+        set_(self, "id", id)
+        set_(self, "head", head)
+        set_(self, "body", body)
+        set_(self, "kind", kind)
+        set_(self, "source_index", source_index)
+        set_(self, "label", display.label if isinstance(display, Rule) else label)
+        set_(self, "_display", display)
+
+    def __setattr__(self, name: str, value: object) -> None:
+        raise AttributeError(f"GroundRule is immutable (cannot set {name})")
 
     @property
-    def label(self) -> str | None:
-        return self.display.label
+    def display(self) -> Rule:
+        d = self._display
+        if not isinstance(d, Rule):
+            d = d()
+            object.__setattr__(self, "_display", d)
+        return d
+
+    def _ident(self) -> tuple:
+        return (self.id, self.head, self.body, self.kind, self.source_index)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, GroundRule) and self._ident() == other._ident()
+
+    def __hash__(self) -> int:
+        return hash(self._ident())
+
+    def __repr__(self) -> str:
+        return f"GroundRule({self.id}, {self.display.text()!r})"
 
     @property
     def is_defeasible(self) -> bool:

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Sequence
 
+from .budget import no_cyclic_gc
 from .errors import DelpError, ProgramError
 from .syntax import Include, parse_statements
 from .terms import Priority, Rule, RuleKind
@@ -33,8 +34,9 @@ class Program:
         rules: list[Rule] = []
         prios: list[Priority] = []
         base = Path(base_dir) if base_dir is not None else Path.cwd()
-        _expand(text, source, base, rules, prios, stack=())
-        return cls(tuple(rules), tuple(prios))
+        with no_cyclic_gc():
+            _expand(text, source, base, rules, prios, stack=())
+            return cls(tuple(rules), tuple(prios))
 
     @classmethod
     def from_file(cls, path: str | os.PathLike) -> "Program":
@@ -45,6 +47,11 @@ class Program:
         """Read and combine several files in order (``-`` reads standard input)."""
         rules: list[Rule] = []
         prios: list[Priority] = []
+        with no_cyclic_gc():
+            return cls._read_files(paths, rules, prios)
+
+    @classmethod
+    def _read_files(cls, paths, rules: list, prios: list) -> "Program":
         for p in paths:
             if str(p) == "-":
                 import sys

@@ -15,7 +15,7 @@ from typing import Iterable
 
 from .answers import Answer, Argument, NonDefeat, Status, Step, TreeNode
 from .arguments import Arg, ArgumentBase
-from .budget import Budget, Meter
+from .budget import Budget, Meter, no_cyclic_gc
 from .closure import Closure
 from .conflict import Conflicts
 from .criteria import CRITERIA, GeneralizedSpecificity, RulePriority, transitive_priorities
@@ -56,6 +56,10 @@ class Reasoner:
         (the default) grounds in full if the whole program has at most `AUTO_FULL_LIMIT` ground rule
         instances, and on demand otherwise.  All give the same answers and explanations; after loading,
         `grounding` says which was used.  With ``"full"``, `gp` is the whole ground program."""
+        with no_cyclic_gc():
+            self._load(program, criterion, budget, grounding)
+
+    def _load(self, program: Program, criterion: str, budget: Budget | None, grounding: str) -> None:
         if criterion not in CRITERIA:
             raise QueryError(f"unknown comparison criterion {criterion!r}; choose one of: {', '.join(CRITERIA)}")
         if grounding not in GROUNDINGS:
@@ -161,7 +165,8 @@ class Reasoner:
             return Answer(lit, Status.YES if true else Status.NO, (), (), None, (), full, builtin=True)
         self.meter.start_query()
         try:
-            return self._answer(lit, full, explain, explain if trees is None else trees)
+            with no_cyclic_gc():
+                return self._answer(lit, full, explain, explain if trees is None else trees)
         finally:
             self.meter.stop_query()
 
@@ -226,7 +231,8 @@ class Reasoner:
             raise QueryError(f"{lit} has variables: name a ground literal")
         if not self.in_language(lit):
             return ()
-        self._demand(lit)
+        with no_cyclic_gc():
+            self._demand(lit)
         lid = self.gp.index.get(lit)
         if lid is None:
             return ()

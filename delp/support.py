@@ -205,12 +205,25 @@ def _settle(comp, rules_for, leaf, known, accept, on_candidates, settled) -> Non
                             on_candidates(0)  # lets a time budget interrupt a long product
                         if not combo:
                             s = extra
-                        elif len(combo) == 1 and not extra:
-                            s = combo[0]
-                        elif not cyclic and sum(_size(x) for x in combo) > LAZY_OVER:
-                            s = Union(extra, combo, len(extra) + sum(_size(x) for x in combo))
+                        elif len(combo) == 1:
+                            x = combo[0]
+                            if not extra:
+                                s = x
+                            elif type(x) is Union:
+                                s = extra | x.flat() if cyclic else Union(extra, combo, x.size + 1)
+                            elif not cyclic and len(x) > LAZY_OVER:
+                                s = Union(extra, combo, len(x) + 1)
+                            else:
+                                s = extra | x
+                        elif any(type(x) is Union for x in combo):
+                            if cyclic:
+                                s = extra.union(*(flat(x) for x in combo))
+                            else:
+                                s = Union(extra, combo, len(extra) + sum(_size(x) for x in combo))
                         else:
-                            s = extra.union(*(flat(x) for x in combo))
+                            s = extra.union(*combo)
+                            if not cyclic and len(s) > LAZY_OVER:
+                                s = Union(s, (), len(s))
                         if accept is None or accept(l, s, tok, combo):
                             cands.append(s)
             fam = minimize(cands)
