@@ -43,7 +43,7 @@ def decision_time(boxes: int, robots: int = 4, level: int = 1, seed: int = 1, ma
     return time.perf_counter() - t, d
 
 
-def report(cases=((16, 0), (32, 0), (64, 0), (8, 1), (16, 1)), budget: int = 2_000_000) -> list[str]:
+def report(cases=((16, 0), (32, 0), (64, 0), (8, 1), (16, 1), (32, 1), (64, 1)), budget: int = 2_000_000) -> list[str]:
     out = [
         "## The arena's decision for one robot",
         "",
@@ -55,10 +55,20 @@ def report(cases=((16, 0), (32, 0), (64, 0), (8, 1), (16, 1)), budget: int = 2_0
         "| boxes | level | seconds | over budget | chosen |",
         "|---|---|---|---|---|",
     ]
+    times: dict[int, list[tuple[int, float]]] = {}
     for n, lv in cases:
         s, d = decision_time(n, level=lv, max_tree_nodes=budget)
         over = sum(1 for _, a in d.answers if a == "BUDGET")
         out.append(f"| {n} | {lv} | {s:.2f} | {over} | {d.chosen} |")
+        if not over:
+            times.setdefault(lv, []).append((n, s))
+    import families
+
+    out.append("")
+    for lv, pts in sorted(times.items()):
+        if len(pts) >= 2:
+            k = families.exponent([n for n, _ in pts], [s for _, s in pts])
+            out.append(f"- level {lv}: time ≈ c·boxes^{k:.2f} over {', '.join(str(n) for n, _ in pts)} boxes")
     return out + [""]
 
 

@@ -12,7 +12,10 @@
 
 Trees are built with an explicit stack (no recursion).  In *pruned* mode a node stops exploring its
 defeaters as soon as one of them is marked U — the node is D whatever the rest are; a *full* tree explores
-everything.  Both give the same marks on the nodes they share, and the same root mark.
+everything.  Both give the same marks on the nodes they share, and the same root mark.  The pruned search
+classifies counter-arguments into defeaters lazily, one attacker at a time (`_sequence`), so that the
+comparisons behind the attackers it never reaches are not made; below a blocking defeater it examines only
+proper defeaters.  Subtrees are shared between lines in the same state (see `tree`).
 """
 
 from __future__ import annotations
@@ -86,10 +89,6 @@ class Node:
             ]
             out.sort(key=lambda t: t[0])
         return [(d, why) for _, d, why in out]
-
-
-import os
-ORDER = os.environ.get("DELP_LAZY_ORDER", "attackers")
 
 
 class _Lazy:
@@ -173,10 +172,9 @@ class Dialectic:
         return got
 
     def ordered_defeaters(self, target: Arg) -> tuple[Defeat, ...]:
-        """The defeaters of ``target`` in the order the pruned search explores them: fewest possible
-        replies first (a blocking defeater can only be answered by proper defeaters, Def. 4.7), so that an
-        undefeated defeater — which settles ``target`` — tends to be met early.  Ties keep the canonical
-        order.  The order changes which nodes are visited, never a mark."""
+        """The defeaters of ``target`` in the order a full tree lists them: fewest possible replies first
+        (a blocking defeater can only be answered by proper defeaters, Def. 4.7).  Ties keep the canonical
+        order.  (The pruned search uses `_sequence` instead.)  The order changes no mark."""
         got = self._ordered.get(target.id)
         if got is None:
 
@@ -295,9 +293,7 @@ class Dialectic:
                     groups[attacker.id] = (attacker, [sub])
                 else:
                     g[1].append(sub)
-            order = list(groups.values())
-            if ORDER == "attackers":
-                order.sort(key=lambda g: self._n_attackers(g[0]))
+            order = sorted(groups.values(), key=lambda g: self._n_attackers(g[0]))  # stable: ties canonical
             got = self._lazy[target.id] = _Lazy(order)
         return got
 

@@ -37,3 +37,39 @@ def test_long_chains_need_no_recursion():
     n = 50_000
     rules = [(i, (i + 1,), None) for i in range(n)]
     assert family(0, rules, {n: (frozenset(),)}) == (frozenset(),)
+
+
+def test_a_long_chain_shares_its_supports():
+    # l_i <- l_{i-1} [token i], l_0 a leaf: fam(l_i) = {{1..i}}.  Materialized, the families of a chain of
+    # n literals hold n(n+1)/2 members; shared as unions (support.Union) each family costs O(1), and
+    # flattening the last one gives exactly {1..n}.
+    from delp.support import Union, flat
+
+    n = 5_000
+    by_head = {i: [((i - 1,), i)] for i in range(1, n + 1)}
+    known: dict = {}
+    (top,) = solve(n, lambda l: by_head.get(l, ()), lambda l: (frozenset(),) if l == 0 else (), known)
+    assert type(top) is Union
+    assert flat(top) == frozenset(range(1, n + 1))
+    (mid,) = known[n // 2]
+    assert flat(mid) == frozenset(range(1, n // 2 + 1))
+    small = known[10][0]
+    assert type(small) is frozenset and small == frozenset(range(1, 11))  # short unions stay plain sets
+
+
+def test_shared_unions_in_a_dag_flatten_once_per_node():
+    # a diamond repeated: each level's literal needs two literals of the level below, which share theirs.
+    # The support of the top is every token, each counted once.
+    from delp.support import flat
+
+    levels = 200
+    by_head = {}
+    tok = 0
+    for d in range(1, levels + 1):
+        for side in (0, 1):
+            tok += 1
+            by_head[(d, side)] = [(((d - 1, 0), (d - 1, 1)), tok)]
+    leaves = {(0, 0): (frozenset(),), (0, 1): (frozenset(),)}
+    (top,) = solve((levels, 0), lambda l: by_head.get(l, ()), lambda l: leaves.get(l, ()), {})
+    want = {by_head[(d, s)][0][1] for d in range(1, levels) for s in (0, 1)} | {by_head[(levels, 0)][0][1]}
+    assert flat(top) == frozenset(want)
