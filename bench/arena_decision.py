@@ -9,8 +9,12 @@ thresholds (near < 25, far > 35, nothing in between) — the same facts a camera
 
 from __future__ import annotations
 
+import json
 import random
+import subprocess
+import sys
 import time
+from pathlib import Path
 
 from delp.arena.decide import Decider
 from delp.arena.perception import Perception, Thresholds
@@ -43,6 +47,18 @@ def decision_time(boxes: int, robots: int = 4, level: int = 1, seed: int = 1, ma
     return time.perf_counter() - t, d
 
 
+def _in_fresh_process(n: int, level: int, budget: int) -> tuple[float, int, str | None]:
+    """One decision in a new interpreter, so that no earlier benchmark's heap or caches weigh on it."""
+    code = (
+        "import json, sys; sys.path.insert(0, %r); import arena_decision as a; "
+        "s, d = a.decision_time(%d, level=%d, max_tree_nodes=%d); "
+        "print(json.dumps([s, sum(1 for _, x in d.answers if x == 'BUDGET'), d.chosen]))"
+    ) % (str(Path(__file__).resolve().parent), n, level, budget)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    s, over, chosen = json.loads(out.strip().splitlines()[-1])
+    return s, over, chosen
+
+
 def report(cases=((16, 0), (32, 0), (64, 0), (8, 1), (16, 1), (32, 1), (64, 1)), budget: int = 2_000_000) -> list[str]:
     out = [
         "## The arena's decision for one robot",
@@ -50,16 +66,15 @@ def report(cases=((16, 0), (32, 0), (64, 0), (8, 1), (16, 1), (32, 1), (64, 1)),
         "One robot's whole decision (every choose(X) query; at level 1 also the level-0 decisions of the "
         "three robots it models), 4 robots, synthetic perception (seed 1; bench/arena_decision.py). "
         f"Tree-node budget {budget:,} per query; *over budget* counts the queries that exceeded it "
-        "(recorded as BUDGET by the arena, never answered).",
+        "(recorded as BUDGET by the arena, never answered). Each decision runs in a fresh interpreter.",
         "",
         "| boxes | level | seconds | over budget | chosen |",
         "|---|---|---|---|---|",
     ]
     times: dict[int, list[tuple[int, float]]] = {}
     for n, lv in cases:
-        s, d = decision_time(n, level=lv, max_tree_nodes=budget)
-        over = sum(1 for _, a in d.answers if a == "BUDGET")
-        out.append(f"| {n} | {lv} | {s:.2f} | {over} | {d.chosen} |")
+        s, over, chosen = _in_fresh_process(n, lv, budget)
+        out.append(f"| {n} | {lv} | {s:.2f} | {over} | {chosen} |")
         if not over:
             times.setdefault(lv, []).append((n, s))
     import families

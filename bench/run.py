@@ -73,28 +73,32 @@ def paper(repeat: int) -> tuple[list[str], float, float]:
     rows = []
     total_cold = 0.0
     total_warm = 0.0
-    totals.update(full_load=0.0, full_queries=0.0, dground=0.0)
+    totals.update(load=0.0, dload=0.0, dqueries=0.0, dground=0.0)
     for path in sorted((ROOT / "programs" / "paper").glob("*.delp")):
         qs = queries_of(path)
         if not qs:
             continue
         text_prog = Program.from_files([path])
         t_parse = median_time(lambda: Program.from_files([path]), repeat)
-        t_ground = median_time(lambda: Reasoner(text_prog), repeat)
 
-        def cold(mode="demand"):
+        def cold(mode: str):
+            t = time.perf_counter()
             r = Reasoner(text_prog, grounding=mode)
+            t_load = time.perf_counter() - t
             t = time.perf_counter()
             for q in qs:
                 r.query(q)
-            return time.perf_counter() - t, r.ground_seconds
+            return t_load, time.perf_counter() - t, r.ground_seconds
 
-        runs = [cold() for _ in range(repeat)]
-        t_queries = statistics.median(x for x, _ in runs)
-        t_dground = statistics.median(g for _, g in runs)
-        t_full_load = median_time(lambda: Reasoner(text_prog, grounding="full"), repeat)
-        t_full_queries = statistics.median(cold("full")[0] for _ in range(repeat))
+        auto = [cold("auto") for _ in range(repeat)]
+        dem = [cold("demand") for _ in range(repeat)]
+        t_load = statistics.median(x[0] for x in auto)
+        t_queries = statistics.median(x[1] for x in auto)
+        t_dload = statistics.median(x[0] for x in dem)
+        t_dqueries = statistics.median(x[1] for x in dem)
+        t_dground = statistics.median(x[2] for x in dem)
         r = Reasoner(text_prog)
+        mode = r.grounding
         nodes = 0
         for q in qs:
             r.query(q)
@@ -109,12 +113,13 @@ def paper(repeat: int) -> tuple[list[str], float, float]:
         s = r.stats()
         total_cold += t_queries
         total_warm += t_warm
-        totals["full_load"] += t_full_load
-        totals["full_queries"] += t_full_queries
+        totals["load"] += t_load
+        totals["dload"] += t_dload
+        totals["dqueries"] += t_dqueries
         totals["dground"] += t_dground
         rows.append(
-            f"| {path.name} | {len(qs)} | {t_parse * 1e3:.1f} | {t_ground * 1e3:.1f} | {t_queries * 1e3:.1f} | "
-            f"{t_dground * 1e3:.1f} | {t_warm * 1e3:.2f} | {t_full_load * 1e3:.1f} | {t_full_queries * 1e3:.1f} | "
+            f"| {path.name} | {len(qs)} | {t_parse * 1e3:.1f} | {mode} | {t_load * 1e3:.1f} | {t_queries * 1e3:.1f} | "
+            f"{t_warm * 1e3:.2f} | {t_dload * 1e3:.1f} | {t_dqueries * 1e3:.1f} | {t_dground * 1e3:.1f} | "
             f"{s['ground_rules']} | {s['arguments_built']} | {nodes} | {s['comparisons']} | {peak / 2**20:.1f} |"
         )
     return rows, total_cold, total_warm
@@ -146,22 +151,23 @@ def main() -> None:
         "",
         "## The paper's programs",
         "",
-        "*load* = `Reasoner(program)`: the check that Π is non-contradictory (demand-driven grounding, the "
-        "default); *cold* = all the header's queries on a fresh `Reasoner` — they ground what they reach "
-        "(*of which grounding*) and build arguments, defeaters and comparisons; *warm* = the same queries "
-        "again on the same `Reasoner` (memoized). *full load* / *full cold* = the same with "
-        "`grounding=\"full\"` (the whole program grounded when loading). *ground rules* = rules the queries "
-        "grounded; *nodes* = dialectical-tree nodes visited by the pruned answering procedure; *cmp* = "
-        "specificity comparisons computed; *peak* = peak traced memory of parse + load + queries.",
+        "*load* = `Reasoner(program)`: grounding and the check that Π is non-contradictory — with the default "
+        "`grounding=\"auto\"` these small programs are ground whole (*mode* full); *cold* = all the header's "
+        "queries on that fresh `Reasoner` (arguments, defeaters and comparisons are built by the queries); "
+        "*warm* = the same queries again (memoized). *demand* columns: the same with `grounding=\"demand\"`, "
+        "where loading only checks Π and the queries ground what they reach (*of which grounding*). "
+        "*ground rules* = rules of the ground program; *nodes* = dialectical-tree nodes visited by the pruned "
+        "answering procedure; *cmp* = specificity comparisons computed; *peak* = peak traced memory of parse + "
+        "load + queries.",
         "",
-        "| program | queries | parse | load | cold queries | of which grounding | warm queries | full load | full cold | ground rules | arguments | nodes | cmp | peak MiB |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| program | queries | parse | mode | load | cold queries | warm queries | demand: load | demand: cold queries | of which grounding | ground rules | arguments | nodes | cmp | peak MiB |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
         *rows,
         "",
-        f"**All paper queries together, after loading: {cold * 1e3:.1f} ms cold (of which "
-        f"{totals['dground'] * 1e3:.1f} ms demand-driven grounding), {warm * 1e3:.2f} ms warm.** With the whole "
-        f"program grounded at load time: {totals['full_load'] * 1e3:.1f} ms loading, "
-        f"{totals['full_queries'] * 1e3:.1f} ms cold queries.",
+        f"**All paper queries together, after loading: {cold * 1e3:.1f} ms cold, {warm * 1e3:.2f} ms warm** "
+        f"(loading {totals['load'] * 1e3:.1f} ms). With demand-driven grounding: {totals['dload'] * 1e3:.1f} ms "
+        f"loading, {totals['dqueries'] * 1e3:.1f} ms cold queries, of which {totals['dground'] * 1e3:.1f} ms "
+        "grounding.",
         "",
     ]
     if not args.no_families:

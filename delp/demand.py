@@ -31,6 +31,7 @@ from __future__ import annotations
 
 from typing import Iterable, Iterator
 
+from .budget import no_cyclic_gc
 from .builtins import holds
 from .errors import BudgetExceeded
 from .grounding import GroundProgram, GroundRule, Key, _key, herbrand_universe, keep_instance, signatures
@@ -230,6 +231,10 @@ class DemandGrounder:
     # --- public -----------------------------------------------------------------------------------
     def demand(self, literals: Iterable[Literal]) -> bool:
         """Make the program complete for ``literals`` (ground); True if it grew."""
+        with no_cyclic_gc():
+            return self._demand(literals)
+
+    def _demand(self, literals: Iterable[Literal]) -> bool:
         for lit in literals:
             self._call(_key(lit), tuple([a.value for a in lit.args]))
         if not self._new_consumers and not self._delta and not self._pending:

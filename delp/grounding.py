@@ -17,6 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Callable, Iterator
 
+from .budget import no_cyclic_gc
 from .builtins import holds
 from .errors import BudgetExceeded
 from .program import Program
@@ -326,6 +327,11 @@ def ground(program: Program, max_rules: int = 2_000_000, strict_only: bool = Fal
 
     ``strict_only``: ground Π alone (facts and strict rules, over the whole program's constants), for
     the check that Π is non-contradictory."""
+    with no_cyclic_gc():
+        return _ground(program, max_rules, strict_only)
+
+
+def _ground(program: Program, max_rules: int, strict_only: bool) -> GroundProgram:
     gp = GroundProgram()
     universe = herbrand_universe(program)
     gp.universe = universe
