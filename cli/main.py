@@ -142,8 +142,16 @@ def cli() -> None:
 )
 @click.option("--ascii", "ascii_only", is_flag=True, help="Draw with ASCII only (automatic when the terminal cannot show the symbols).")
 @click.option("--width", type=click.IntRange(min=20), default=None, help="Output width (default: the terminal's).")
+@click.option(
+    "--grounding",
+    type=click.Choice(["auto", "demand", "full"]),
+    default="auto",
+    show_default=True,
+    help="Ground the whole program when loading (full), only what each query reaches (demand), or full for "
+    "small programs and demand otherwise (auto).  Answers and explanations are the same.",
+)
 @budget_options
-def query(file, queries, includes, criterion, as_json, fmt, explain, full, lines, derivation, why_not, ascii_only, width, max_arguments, max_tree_nodes, max_seconds):
+def query(file, queries, includes, criterion, as_json, fmt, explain, full, lines, derivation, why_not, ascii_only, width, grounding, max_arguments, max_tree_nodes, max_seconds):
     """Answer each QUERY about the program in FILE: YES, NO, UNDECIDED or UNKNOWN.
 
     A query with variables (choose(X)) is answered for each ground instance over the program's constants.
@@ -160,7 +168,7 @@ def query(file, queries, includes, criterion, as_json, fmt, explain, full, lines
     explain = explain or lines or derivation or why_not
     try:
         prog = load_program(file, includes)
-        r = Reasoner(prog, criterion, make_budget(max_arguments, max_tree_nodes, max_seconds))
+        r = Reasoner(prog, criterion, make_budget(max_arguments, max_tree_nodes, max_seconds), grounding=grounding)
         parsed = [(q, r.parse(q)) for q in queries]
         want_trees = explain or fmt == "dot"
         results = []

@@ -1,4 +1,5 @@
-"""The public entry point: a `Reasoner` grounds a program once and answers queries about it.
+"""The public entry point: a `Reasoner` grounds a program (whole, or query by query on demand) and answers
+queries about it.
 
     >>> from delp import Program, Reasoner
     >>> r = Reasoner(Program.from_text("bird(tweety). flies(X) -< bird(X)."))
@@ -42,7 +43,8 @@ AUTO_FULL_LIMIT = 4_000  # ground rule instances up to which "auto" grounds the 
 
 
 class Reasoner:
-    """Answers DeLP queries about one program.  Grounds once; memoizes arguments, defeaters, comparisons."""
+    """Answers DeLP queries about one program.  Grounds each part once; memoizes arguments, defeaters,
+    comparisons."""
 
     def __init__(
         self,

@@ -121,3 +121,13 @@ def test_output_is_byte_for_byte_deterministic():
         assert p.returncode == 0
         outs.add(p.stdout)
     assert len(outs) == 1
+
+
+def test_grounding_modes_print_the_same_explanation():
+    # demand-driven and whole-program grounding give the same answers and trees (docs/semantics.md)
+    outs = [
+        run("query", EX2, "choose(X)", "--explain", "--why-not", "--grounding", g, "--width", "100").output
+        for g in ("auto", "demand", "full")
+    ]
+    assert "choose(box1): UNDECIDED" in outs[0]
+    assert outs[0] == outs[1] == outs[2]
