@@ -140,27 +140,24 @@ class GeneralizedSpecificity:
         return got
 
     def _activates_now(self, h: frozenset[int], a: Arg) -> bool:
-        """Does Π_G ∪ H ∪ A derive A's conclusion?  Two shortcuts before the exact closure: if every body
-        literal A takes from outside (its *leaves*) follows from Π_G ∪ H and A's rules conclude it, yes;
-        if some leaf has no strict ancestor in H nor among A's heads, nothing can derive it: no."""
+        """Does Π_G ∪ H ∪ A derive A's conclusion?  A shortcut before the exact closure: if A's rules
+        conclude it and every body literal A takes from outside (its *leaves*) follows from Π_G ∪ H, every
+        rule of A fires: yes.  (There is no cheap "no": H may hold an intermediate conclusion of A, so a
+        leaf that nothing derives need not be needed.)"""
         c = a.conclusion
         if c in h:
             return True
         leaves, heads = self._shape(a)
-        closed = None
-        for b in leaves:
-            if b in h:
-                continue
-            if closed is None:
-                closed = self.strict_only.extend(h)
-            if b in closed:
-                continue
-            anc = self._strict_ancestors(b)
-            if anc.isdisjoint(h) and anc.isdisjoint(heads):
-                return False
-            break
-        else:
-            if c in heads:
+        if c in heads:
+            closed = None
+            for b in leaves:
+                if b in h:
+                    continue
+                if closed is None:
+                    closed = self.strict_only.extend(h)
+                if b not in closed:
+                    break
+            else:
                 return True
         return c in self.strict_only.extend(h, a.rules)
 

@@ -219,6 +219,7 @@ HAND: dict[str, RefProgram] = {
     "concordance.delp": None,
     "subargument_repetition.delp": None,
     "indirect_consistency.delp": None,
+    "intermediate_activation.delp": None,
     # cold -< winter and ~surf <- ill never fire; they are kept because the
     # file is ground and cold / ill are queried or in the language.
     "priorities.delp": None,

@@ -57,3 +57,43 @@ def test_priority_needs_no_counter_beating_rule():
     # ~f's argument has r2 (beats r1) but also r4, beaten by r3 of f's argument: neither is better
     text = "a. @r1 f -< g. @r3 g -< a. @r2 ~f -< h. @r4 h -< a. @r2 > @r1. @r3 > @r4."
     assert compare(text, "~f", "f", "priorities") == (False, False)
+
+
+def test_an_activation_set_may_hold_an_intermediate_conclusion():
+    # B = {p -< n, t; n -< b}, A = {~p -< n; n -< b}.  B's activation set {n, t} activates A although A's
+    # rule n -< b cannot fire there (n is given); {b, t} activates A through it.  A's {n} misses t.  So B
+    # is strictly more specific (programs/classic/intermediate_activation.delp).
+    assert compare("b. t. n -< b. p -< n, t. ~p -< n.", "p", "~p") == (True, False)
+    # and the same with the intermediate literal one strict step away
+    assert compare("b. t. m -< b. n <- m. p -< n, t. ~p -< n.", "p", "~p") == (True, False)
+
+
+def test_activation_shortcuts_agree_with_the_closure():
+    # GeneralizedSpecificity decides "does H activate A" with shortcuts before the exact closure; on
+    # every pair met while answering the paper's programs they must give the closure's answer.
+    from pathlib import Path
+
+    import delp.criteria as C
+    from delp import Program, Reasoner
+    from helpers import PROGRAMS
+
+    mismatches = []
+    orig = C.GeneralizedSpecificity._activates_now
+
+    def checked(self, h, a):
+        got = orig(self, h, a)
+        exact = a.conclusion in h or a.conclusion in self.strict_only.extend(h, a.rules)
+        if got != exact:
+            mismatches.append((sorted(h), a.id))
+        return got
+
+    C.GeneralizedSpecificity._activates_now = checked
+    data = Path(__file__).parent / "data"
+    try:
+        for path in sorted((PROGRAMS / "paper").glob("example*.delp")) + [data / "arena_seed14_khep2.delp"]:
+            r = Reasoner(Program.from_files([path]))
+            for i in range(1, 11):
+                r.query(f"choose(box{i})", explain=True, full=path.parent.name == "paper")
+    finally:
+        C.GeneralizedSpecificity._activates_now = orig
+    assert mismatches == []
