@@ -137,32 +137,19 @@ class _Consumer:
         self.access, self.checks, self.free = rule.shape(tuple(v is not None for v in seed))
 
 
-def _unify_head(rule: _Compiled, pattern: Pattern) -> list | None:
-    b: list = [None] * rule.nvars
-    for (is_c, x), p in zip(rule.head, pattern):
-        if is_c:
-            if p is not None and p != x:
-                return None
-        elif p is not None:
-            cur = b[x]
-            if cur is None:
-                b[x] = p
-            elif cur != p:
-                return None
-    return b
-
-
-def _match_lit(terms: tuple, args: tuple, nvars: int) -> list | None:
+def _bind(terms: tuple, values: tuple, nvars: int) -> list | None:
+    """Slots bound by matching compiled ``terms`` against ``values`` (a call's pattern, where None is open,
+    or a ground literal's arguments); None if they do not match."""
     b: list = [None] * nvars
-    for (is_c, x), a in zip(terms, args):
+    for (is_c, x), v in zip(terms, values):
         if is_c:
-            if x != a:
+            if v is not None and v != x:
                 return None
-        else:
+        elif v is not None:
             cur = b[x]
             if cur is None:
-                b[x] = a
-            elif cur != a:
+                b[x] = v
+            elif cur != v:
                 return None
     return b
 
@@ -282,7 +269,7 @@ class DemandGrounder:
                 self._facts_emitted.add(ri)
                 self._emit_fact(key, args, ri)
         for plan in self._plans_by_head.get(key, ()):
-            seed = _unify_head(plan, pattern)
+            seed = _bind(plan.head, pattern, plan.nvars)
             if seed is not None:
                 self._consumer(plan, seed, False)
 
@@ -307,7 +294,7 @@ class DemandGrounder:
             self._index[(key, positions)].setdefault(tuple([args[p] for p in positions]), []).append(args)
         self._delta.setdefault(key, []).append(args)
         for plan, pos in self._strict_by_body.get(key, ()):
-            seed = _match_lit(plan.lits[pos], args, plan.nvars)
+            seed = _bind(plan.lits[pos], args, plan.nvars)
             if seed is not None:
                 self._consumer(plan, seed, True)
 
@@ -542,11 +529,5 @@ class DemandGrounder:
             )
             if not keep_instance(gp, self._seen_rules, ident, gr, first_id):
                 continue
-            gp.rules.append(gr)
-            if kind is RuleKind.STRICT:
-                gp.strict_by_head.setdefault(hid, []).append(gr.id)
-                for b in gr.body:
-                    gp.strict_by_body.setdefault(b, []).append(gr.id)
-            else:
-                gp.defeasible_by_head.setdefault(hid, []).append(gr.id)
+            gp.add_rule(gr)
         return grew

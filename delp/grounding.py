@@ -124,6 +124,16 @@ class GroundProgram:
     def lit(self, i: int) -> Literal:
         return self.literals[i]
 
+    def add_rule(self, gr: GroundRule) -> None:
+        """Append a (non-fact) ground rule, ``gr.id == len(self.rules)``, and index it."""
+        self.rules.append(gr)
+        if gr.kind is RuleKind.STRICT:
+            self.strict_by_head.setdefault(gr.head, []).append(gr.id)
+            for b in gr.body:
+                self.strict_by_body.setdefault(b, []).append(gr.id)
+        else:
+            self.defeasible_by_head.setdefault(gr.head, []).append(gr.id)
+
     def lit_key(self, i: int) -> tuple:
         """A literal's place in the canonical order (predicate, arity, arguments, sign)."""
         return self.sort_keys[i]
@@ -415,12 +425,6 @@ def _ground(program: Program, max_rules: int, strict_only: bool) -> GroundProgra
         gr = GroundRule(len(gp.rules), hid, tuple(body_lits), kind, display, plan.index)
         if not keep_instance(gp, seen_rules, ident, gr):
             continue
-        gp.rules.append(gr)
-        if kind is RuleKind.STRICT:
-            gp.strict_by_head.setdefault(hid, []).append(gr.id)
-            for b in gr.body:
-                gp.strict_by_body.setdefault(b, []).append(gr.id)
-        else:
-            gp.defeasible_by_head.setdefault(hid, []).append(gr.id)
+        gp.add_rule(gr)
     gp.derivable = {gp.index[Literal(k[0], a, k[2])] for (k, a) in store.members}
     return gp
