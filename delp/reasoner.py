@@ -83,16 +83,10 @@ class Reasoner:
         if full is not None:
             self.gp: GroundProgram = full
             self.closure = Closure(self.gp)
-            clash = self.closure.contradiction()
-            if clash is not None:
-                raise ContradictoryStrictPart(self._explain_contradiction(self.closure, *clash))
+            self._check_pi(self.closure)
         else:
             # Π must be non-contradictory as a whole, whatever the queries reach
-            pi = ground(program, self.budget.max_ground_rules, strict_only=True)
-            pi_closure = Closure(pi)
-            clash = pi_closure.contradiction()
-            if clash is not None:
-                raise ContradictoryStrictPart(self._explain_contradiction(pi_closure, *clash))
+            self._check_pi(Closure(ground(program, self.budget.max_ground_rules, strict_only=True)))
             self.gp = GroundProgram()
             self._grounder = DemandGrounder(program, self.gp, self.budget.max_ground_rules)
             self.closure = Closure(self.gp)
@@ -363,6 +357,11 @@ class Reasoner:
         return out[id(root)]
 
     # --- diagnostics ----------------------------------------------------------------------------
+    def _check_pi(self, closure: Closure) -> None:
+        clash = closure.contradiction()
+        if clash is not None:
+            raise ContradictoryStrictPart(self._explain_contradiction(closure, *clash))
+
     def _explain_contradiction(self, closure: Closure, a: int, b: int) -> str:
         gp = closure.gp
         lines = [
