@@ -399,12 +399,7 @@ def _study_table(res, timing: bool = True) -> None:
     p.add_column("metric")
     for g in groups:
         p.add_column("all" if g is None else f"{g} robots", justify="right")
-    for a, b in res.comparisons():
-        for m in ("conflicts", "first_round_conflicts", "sim_time"):
-            cells = []
-            for g in groups:
-                c = res.paired(a, b, m, g)
-                cells.append(f"{c['fewer']}/{c['same']}/{c['more']} (p {c['p']:.2g})")
-            p.add_row(f"{a} → {b}", {"conflicts": "conflicts", "first_round_conflicts": "first-round conflicts",
-                                     "sim_time": "completion time"}[m], *cells)
+    for a, b, metrics in res.paired_rows(groups):
+        for label, counts in metrics:
+            p.add_row(f"{a} → {b}", label, *(f"{c['fewer']}/{c['same']}/{c['more']} (p {c['p']:.2g})" for c in counts))
     console.print(p)

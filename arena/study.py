@@ -37,6 +37,11 @@ from .errors import ArenaError
 from .scenario import random_scenario
 from .simulate import SimConfig, run
 
+PAIRED_METRICS = (
+    ("conflicts", "conflicts"),
+    ("first_round_conflicts", "first-round conflicts"),
+    ("sim_time", "completion time"),
+)
 LEVEL_COLOURS = ("#8c8c8c", "#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#d62728")
 
 
@@ -210,6 +215,14 @@ class StudyResult:
 
     def comparisons(self) -> list[tuple[int, int]]:
         return [(a, b) for i, a in enumerate(self.levels) for b in self.levels[i + 1:]]
+
+    def paired_rows(self, groups: Sequence[int | None]) -> list[tuple[int, int, list[tuple[str, list[dict]]]]]:
+        """For each pair of levels (a, b): the paired counts (`paired`) of every compared metric, labelled,
+        for each robot-count group in ``groups`` (None: all arenas) — what the tables show."""
+        return [
+            (a, b, [(label, [self.paired(a, b, m, g) for g in groups]) for m, label in PAIRED_METRICS])
+            for a, b in self.comparisons()
+        ]
 
     # --- output -----------------------------------------------------------------------------------------
     def to_dict(self, timing: bool = True) -> dict:
@@ -406,14 +419,10 @@ def _markdown(res: StudyResult, timing: bool, command: str | None, svg_link: str
     groups = [None] + list(counts)
     head = ["a → b", "metric"] + ["all arenas" if g is None else f"{g} robots" for g in groups]
     lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    names = {"conflicts": "conflicts", "first_round_conflicts": "first-round conflicts", "sim_time": "completion time"}
-    for a, b in res.comparisons():
-        for m in ("conflicts", "first_round_conflicts", "sim_time"):
-            cells = []
-            for g in groups:
-                c = res.paired(a, b, m, g)
-                cells.append(f"{c['fewer']} / {c['same']} / {c['more']} (p {_p(c['p'])})")
-            lines.append(f"| {a} → {b} | {names[m]} | " + " | ".join(cells) + " |")
+    for a, b, metrics in res.paired_rows(groups):
+        for label, counts in metrics:
+            cells = [f"{c['fewer']} / {c['same']} / {c['more']} (p {_p(c['p'])})" for c in counts]
+            lines.append(f"| {a} → {b} | {label} | " + " | ".join(cells) + " |")
         lines.append(f"| {a} → {b} | identical runs (same outcome, steps, decisions, conflicts) | "
                      + " | ".join(f"{res.identical(a, b, g)} of {len(res.arenas(g))}" for g in groups) + " |")
     return "\n".join(lines) + "\n"
