@@ -739,7 +739,7 @@ def explain_renderables(
             prose(
                 (f"{g.undefeated} undefeated, {g.defeated} defeated" if ascii_only else f"{g.undefeated} undefeated (U), {g.defeated} defeated (D)")
                 + "; each defeater is shown under the argument "
-                "it defeats" + ("" if ans.full else "; (pruned): the search stopped at the node, its other counter-arguments not examined"),
+                "it defeats" + ("" if ans.full else "; (pruned): the node was settled before all its defeaters were explored; the unexplored ones are not shown"),
                 "dim",
                 2,
             )

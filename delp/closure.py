@@ -134,6 +134,61 @@ class Closure:
         self._cache[key] = result
         return result
 
+    def derives(self, goal: int, lits: Iterable[int], drules: Iterable[int], relevant: frozenset[int]) -> bool:
+        """Does base ∪ ``lits`` derive ``goal`` with the strict rules and the rules ``drules``?
+
+        ``relevant`` must hold every literal from which these rules may lead to ``goal`` (``goal`` included;
+        see `strict_ancestors`): chaining is confined to the rules whose head is relevant, and stops as soon
+        as ``goal`` is derived — the same answer as ``goal in extend(lits, drules)``, at the cost of the
+        rules that can matter only."""
+        base = self.base
+        if goal in base:
+            return True
+        gp = self.gp
+        rules = gp.rules
+        agenda = [l for l in lits if l in relevant and l not in base]
+        counts: dict[int, int] = {}
+        d_by_body: dict[int, list[int]] = {}
+        for rid in drules:
+            r = rules[rid]
+            if r.head not in relevant:
+                continue
+            m = 0
+            for b in r.body:
+                if b not in base:
+                    m += 1
+                    d_by_body.setdefault(b, []).append(rid)
+            if m == 0:
+                agenda.append(r.head)
+            else:
+                counts[rid] = m
+        missing = self.missing
+        new: set[int] = set()
+        while agenda:
+            lit = agenda.pop()
+            if lit in new:
+                continue
+            if lit == goal:
+                return True
+            new.add(lit)
+            for r in gp.strict_by_body.get(lit, ()):
+                head = rules[r].head
+                if head not in relevant:
+                    continue
+                left = counts.get(r)
+                if left is None:
+                    left = missing[r]
+                left -= 1
+                counts[r] = left
+                if left == 0:
+                    agenda.append(head)
+            for r in d_by_body.get(lit, ()):
+                left = counts[r] - 1
+                counts[r] = left
+                if left == 0:
+                    agenda.append(rules[r].head)
+        return False
+
     def is_consistent(self, new: frozenset[int]) -> bool:
         """Is base ∪ new free of complementary pairs (the base itself being consistent)?"""
         comp = self.comp

@@ -49,6 +49,8 @@ class GeneralizedSpecificity:
         self._activates: dict[tuple[int, frozenset[int]], bool] = {}
         self._shapes: dict[int, tuple[tuple[int, ...], frozenset[int]]] = {}
         self._ancestors: dict[int, frozenset[int]] = {}  # strict ancestors over Π_G (no facts)
+        self._relevance: dict[int, frozenset[int]] = {}  # per argument: see `_relevant`
+        self._trivial: dict[tuple[int, frozenset[int]], bool] = {}  # (literal, relevant part of H)
         self.comparisons = 0
 
     def sync(self) -> None:
@@ -128,15 +130,50 @@ class GeneralizedSpecificity:
         """Does Π_G ∪ H derive ``lit``?  Not if no member of H is a strict ancestor of it."""
         if lit in h:
             return True
-        if self._strict_ancestors(lit).isdisjoint(h):
+        anc = self._strict_ancestors(lit)
+        if anc.isdisjoint(h):
             return False
-        return lit in self.strict_only.extend(h)
+        key = (lit, h & anc)  # only the members of H that may lead to ``lit`` matter
+        got = self._trivial.get(key)
+        if got is None:
+            got = self._trivial[key] = self.strict_only.derives(lit, key[1], (), anc)
+        return got
 
     def _activated(self, h: frozenset[int], a: Arg) -> bool:
+        # only the members of H from which Π_G ∪ A may lead to A's conclusion matter
+        h = h & self._relevant(a)
         key = (a.id, h)
         got = self._activates.get(key)
         if got is None:
             got = self._activates[key] = self._activates_now(h, a)
+        return got
+
+    def _relevant(self, a: Arg) -> frozenset[int]:
+        """The literals from which Π_G ∪ A may derive A's conclusion (the conclusion included): strict
+        ancestors, walking also through A's own rules."""
+        got = self._relevance.get(a.id)
+        if got is None:
+            rules = self.gp.rules
+            heads: dict[int, list[int]] = {}
+            for rid in a.rules:
+                heads.setdefault(rules[rid].head, []).append(rid)
+            seen = set(self._strict_ancestors(a.conclusion))
+            todo = [l for l in heads if l in seen]
+            done: set[int] = set()
+            while todo:
+                l = todo.pop()
+                if l in done:
+                    continue
+                done.add(l)
+                for rid in heads.get(l, ()):
+                    for b in rules[rid].body:
+                        if b not in seen:
+                            new = self._strict_ancestors(b)
+                            seen |= new
+                            todo.extend(x for x in new if x in heads)
+                        elif b in heads:
+                            todo.append(b)
+            got = self._relevance[a.id] = frozenset(seen)
         return got
 
     def _activates_now(self, h: frozenset[int], a: Arg) -> bool:
@@ -159,7 +196,7 @@ class GeneralizedSpecificity:
                     break
             else:
                 return True
-        return c in self.strict_only.extend(h, a.rules)
+        return self.strict_only.derives(c, h, a.rules, self._relevant(a))
 
     def _shape(self, a: Arg) -> tuple[tuple[int, ...], frozenset[int]]:
         """A's leaves (body literals of its rules that none of its rules concludes) and its heads."""

@@ -15,11 +15,13 @@ defeaters as soon as one of them is marked U — the node is D whatever the rest
 everything.  Both give the same marks on the nodes they share, and the same root mark.  The pruned search
 classifies counter-arguments into defeaters lazily, one attacker at a time (`_sequence`), so that the
 comparisons behind the attackers it never reaches are not made; below a blocking defeater it examines only
-proper defeaters.  Subtrees are shared between lines in the same state (see `tree`).
+proper defeaters; before descending below a node it looks one move ahead for a defeater with no acceptable
+reply (`_look`).  Subtrees are shared between lines in the same state (see `tree`).
 """
 
 from __future__ import annotations
 
+from bisect import bisect_left
 from dataclasses import dataclass, field
 from enum import Enum
 
@@ -94,13 +96,28 @@ class Node:
 class _Lazy:
     """Counter-arguments grouped by attacker, classified into defeaters on demand (``done``)."""
 
-    __slots__ = ("groups", "next", "done", "group_of")
+    __slots__ = ("groups", "next", "done", "group_of", "proper")
 
     def __init__(self, groups: list) -> None:
         self.groups = groups
         self.next = 0
         self.done: list[Defeat] = []
         self.group_of: list[int] = []  # for each defeater in ``done``, the index of its group
+        self.proper: list[int] = []  # the positions in ``done`` of the proper defeaters
+
+    def grow(self, classify) -> bool:
+        """Classify the next attacker group (``classify(attacker, subs)``); False when none is left."""
+        if self.next >= len(self.groups):
+            return False
+        attacker, subs = self.groups[self.next]
+        self.next += 1
+        d = classify(attacker, subs)
+        if d is not None:
+            if d.kind is DefeatKind.PROPER:
+                self.proper.append(len(self.done))
+            self.done.append(d)
+            self.group_of.append(self.next - 1)
+        return True
 
 
 def _done(seq):
@@ -113,6 +130,16 @@ def _more(seq, cursor: int) -> bool:
     if type(seq) is _Lazy:
         return seq.group_of[cursor - 1] + 1 < len(seq.groups)
     return cursor < len(seq)
+
+
+def _extend(d: Defeat, line: list, supp: frozenset[int], interf: frozenset[int], key: tuple):
+    """The state of the line ``line`` extended by defeater ``d``: its supporting and interfering rules and
+    the memo key of the new node (see `Dialectic.tree`)."""
+    full, _, _, ksupp, kinterf = key
+    a = d.attacker
+    if len(line) % 2 == 0:
+        return supp | a.rules, interf, (full, a.id, d.kind, ksupp | {a.id}, kinterf)
+    return supp, interf | a.rules, (full, a.id, d.kind, ksupp, kinterf | {a.id})
 
 
 class Dialectic:
@@ -227,12 +254,19 @@ class Dialectic:
             return hit
         meter.add_tree_node()
         top = Node(root, None)
-        # frame: node, line (args), kinds, supporting rules, interfering rules, defeat sequence, cursor, key
-        stack: list[list] = [[top, [root], [None], root.rules, frozenset(), self._sequence(root, full), 0, root_key]]
+        # frame: node, line (args), kinds, supporting rules, interfering rules, defeat sequence, cursor, key,
+        # whether the node has looked ahead (`_look`)
+        stack: list[list] = [[top, [root], [None], root.rules, frozenset(), self._sequence(root, full), 0, root_key, False]]
         top.defeats = _done(stack[0][5])
         while stack:
             frame = stack[-1]
-            node, line, kinds, supp, interf, seq, cursor, key = frame
+            node, line, kinds, supp, interf, seq, cursor, key, looked = frame
+            if not full and not looked:
+                frame[8] = True
+                if self._look(frame):
+                    memo[key] = node
+                    stack.pop()
+                    continue
             if not full and node.children and node.children[-1].mark is Mark.UNDEFEATED:
                 # pruned: one undefeated defeater decides this node
                 node.mark = Mark.DEFEATED
@@ -256,14 +290,7 @@ class Dialectic:
                 node.refused.append((at, d, why))
                 continue
             meter.add_tree_node()
-            pos = len(line)
-            _, _, _, ksupp, kinterf = key
-            if pos % 2 == 0:
-                nsupp, ninterf = supp | d.attacker.rules, interf
-                ckey = (full, d.attacker.id, d.kind, ksupp | {d.attacker.id}, kinterf)
-            else:
-                nsupp, ninterf = supp, interf | d.attacker.rules
-                ckey = (full, d.attacker.id, d.kind, ksupp, kinterf | {d.attacker.id})
+            nsupp, ninterf, ckey = _extend(d, line, supp, interf, key)
             shared = memo.get(ckey)
             if shared is not None:
                 node.children.append(
@@ -273,8 +300,75 @@ class Dialectic:
             cseq = self._sequence(d.attacker, full)
             child = Node(d.attacker, d, defeats=_done(cseq))
             node.children.append(child)
-            stack.append([child, line + [d.attacker], kinds + [d.kind], nsupp, ninterf, cseq, 0, ckey])
+            stack.append([child, line + [d.attacker], kinds + [d.kind], nsupp, ninterf, cseq, 0, ckey, False])
         return top
+
+    def _look(self, frame: list) -> bool:
+        """Look one move ahead before searching below a node (pruned trees only): a defeater that may
+        extend the line and has no acceptable reply itself — or whose subtree in that state is already
+        known to be undefeated — is an undefeated child, and settles the node as defeated at once.  If
+        there is such a defeater, the first one in the search order becomes the node's only child (the
+        defeaters refused before it are recorded) and True is returned; otherwise nothing changes and the
+        depth-first search goes on as usual.  The defeaters looked at and passed over are not children:
+        the node is marked ``pruned``.
+
+        Searching depth-first alone, a node with many defeaters that can all be answered (the paper's
+        mutually blocking (52)/(53) and (98)/(99) arguments) is refuted only after whole subtrees below
+        its first defeaters have been explored, although a later defeater may have no reply at all; the
+        look-ahead finds that one first.  Marks do not depend on the order of exploration."""
+        node, line, kinds, supp, interf, seq, cursor, key, _ = frame
+        after_blocking = kinds[-1] is DefeatKind.BLOCKING
+        memo = self._subtrees
+        refused: list[tuple[int, Defeat, Rejection]] = []
+        skipped = False
+        while True:
+            at, d = self._next(seq, cursor, after_blocking)
+            if d is None:
+                return False
+            cursor = at + 1
+            why = self._acceptable(d, line, kinds, supp, interf, key)
+            if why is not None:
+                refused.append((at, d, why))
+                continue
+            nsupp, ninterf, ckey = _extend(d, line, supp, interf, key)
+            shared = memo.get(ckey)
+            if shared is not None:
+                if shared.mark is Mark.DEFEATED:
+                    skipped = True
+                    continue
+                child = Node(d.attacker, d, shared.children, shared.mark, shared.refused, shared.pruned, shared.defeats, shared.examined)
+            else:
+                child = self._leaf(d, line + [d.attacker], kinds + [d.kind], nsupp, ninterf, ckey)
+                if child is None:
+                    skipped = True
+                    continue
+                memo[ckey] = child
+            self.meter.add_tree_node()
+            node.children.append(child)
+            node.refused.extend(refused)
+            node.mark = Mark.DEFEATED
+            node.examined = cursor
+            node.pruned = skipped or _more(seq, cursor)
+            return True
+
+    def _leaf(self, d: Defeat, line: list[Arg], kinds: list, supp: frozenset[int], interf: frozenset[int], key) -> Node | None:
+        """The node of defeater ``d`` in the line ``line`` (which ends with it) if no defeater of it may
+        extend that line — an undefeated leaf, as the search would build it; None if one may."""
+        seq = self._sequence(d.attacker, False)
+        after_blocking = d.kind is DefeatKind.BLOCKING
+        refused: list[tuple[int, Defeat, Rejection]] = []
+        cursor = 0
+        while True:
+            at, e = self._next(seq, cursor, after_blocking)
+            if e is None:
+                leaf = Node(d.attacker, d, refused=refused, defeats=_done(seq))
+                leaf.examined = at
+                return leaf
+            why = self._acceptable(e, line, kinds, supp, interf, key)
+            if why is None:
+                return None
+            refused.append((at, e, why))
+            cursor = at + 1
 
     # --- the order of exploration -----------------------------------------------------------------
     def _sequence(self, target: Arg, full: bool):
@@ -309,20 +403,18 @@ class Dialectic:
         proper ones only: Def. 4.7), with its position; (position reached, None) when there is none."""
         if type(seq) is _Lazy:
             done = seq.done
-            while True:
-                while cursor >= len(done):
-                    if seq.next >= len(seq.groups):
-                        return cursor, None
-                    attacker, subs = seq.groups[seq.next]
-                    seq.next += 1
-                    d = self._classify(attacker, subs)
-                    if d is not None:
-                        done.append(d)
-                        seq.group_of.append(seq.next - 1)
-                d = done[cursor]
-                if not after_blocking or d.kind is DefeatKind.PROPER:
-                    return cursor, d
-                cursor += 1
+            if after_blocking:  # the next proper defeater, by its recorded position
+                proper = seq.proper
+                i = bisect_left(proper, cursor)
+                while i >= len(proper):
+                    if not seq.grow(self._classify):
+                        return max(cursor, len(done)), None
+                at = proper[i]
+                return at, done[at]
+            while cursor >= len(done):
+                if not seq.grow(self._classify):
+                    return cursor, None
+            return cursor, done[cursor]
         n = len(seq)
         while cursor < n:
             d = seq[cursor]

@@ -82,10 +82,15 @@ def minimize(sets: Iterable) -> Family:
     if len(distinct) <= 1:
         return tuple(distinct)
     uniq = sorted(distinct, key=lambda s: (len(s), sorted(s)))
+    if not uniq[0]:
+        return (uniq[0],)  # the empty set is below every other
     out: list[frozenset[int]] = []
+    # the minimal sets kept so far, by their least member: a kept m ⊆ s has its least member in s
+    by_least: dict[int, list[frozenset[int]]] = {}
     for s in uniq:
-        if not any(m <= s for m in out):
+        if not any(m <= s for x in s for m in by_least.get(x, ())):
             out.append(s)
+            by_least.setdefault(min(s), []).append(s)
     return tuple(out)
 
 

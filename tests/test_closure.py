@@ -52,3 +52,73 @@ def test_contradictory_strict_part_is_reported_with_derivations():
     assert "derives both near(b, k) and ~near(b, k)" in msg
     assert "~near(b, k) <- far(b, k)" in msg and "<string>:3:1" in msg
     assert "far(b, k)  (fact, <string>:2:1)" in msg
+
+
+# --- goal-directed derivation (Closure.derives) -------------------------------------------------------
+from hypothesis import assume, given, settings, strategies as st
+
+ATOMS = "abcd"
+
+
+@st.composite
+def strict_programs(draw):
+    """Random propositional programs: facts, strict rules and defeasible rules over a few atoms (either
+    sign); extra literals drawn from the rule bodies and a goal drawn from the rule heads."""
+    def literal():
+        return draw(st.sampled_from(["", "~"])) + draw(st.sampled_from(ATOMS))
+
+    lines = [f"{literal()}." for _ in range(draw(st.integers(0, 2)))]
+    heads, bodies = [], []
+    for _ in range(draw(st.integers(1, 10))):
+        head, body = literal(), [literal() for _ in range(draw(st.integers(1, 3)))]
+        heads.append(head)
+        bodies.extend(body)
+        arrow = draw(st.sampled_from(["<-", "<-", "-<"]))
+        lines.append(f"{head} {arrow} {', '.join(body)}.")
+    extra = draw(st.lists(st.sampled_from(bodies), max_size=6))
+    return " ".join(lines), extra, draw(st.sampled_from(heads))
+
+
+@settings(max_examples=150, deadline=None)
+@given(strict_programs(), st.booleans(), st.booleans())
+def test_derives_agrees_with_the_closure(case, with_facts, with_drules):
+    """`derives(goal, lits, drules, relevant)` is `goal in base ∪ extend(lits, drules)`, whenever
+    ``relevant`` holds every literal from which the rules may lead to the goal (here: every literal, and
+    the backward closure over the strict and the given rules)."""
+    text, extra, goal = case
+    gp = ground(Program.from_text(text))
+    c = Closure(gp, None if with_facts else ())
+    ids = {str(gp.lit(i)): i for i in range(len(gp.literals))}
+    assume(goal in ids)
+    g = ids[goal]
+    lits = [ids[x] for x in extra if x in ids]
+    drules = [r.id for r in gp.rules if r.is_defeasible] if with_drules else []
+    expected = g in c.base or g in c.extend(lits, drules)
+    assert c.derives(g, lits, drules, frozenset(range(len(gp.literals)))) == expected
+    # the backward closure from the goal, through strict rules and the given defeasible rules
+    by_head: dict[int, list] = {}
+    for r in gp.rules:
+        if not r.is_defeasible or r.id in drules:
+            by_head.setdefault(r.head, []).append(r)
+    seen, todo = {g}, [g]
+    while todo:
+        for r in by_head.get(todo.pop(), ()):
+            for b in r.body:
+                if b not in seen:
+                    seen.add(b)
+                    todo.append(b)
+    assert c.derives(g, lits, drules, frozenset(seen)) == expected
+
+
+def test_derives_chains_through_rules_with_several_premises_and_stops_at_the_goal():
+    gp = ground(Program.from_text("a. b. e. c <- a, b. d <- c, e. f <- d. x -< d."))
+    c = Closure(gp, ())  # Π_G: an empty base, as in specificity
+    a, b, d, e, x = (lit(gp, n) for n in "abdex")
+    everything = frozenset(range(len(gp.literals)))
+    (rx,) = [r.id for r in gp.rules if r.is_defeasible]
+    assert c.derives(d, (a, b, e), (), everything)
+    assert not c.derives(d, (a, b), (), everything)  # e is missing
+    assert c.derives(x, (a, b, e), (rx,), everything)
+    assert not c.derives(x, (a, b, e), (), everything)  # only through the defeasible rule
+    # confined to the relevant literals: without e among them, d is out of reach
+    assert not c.derives(d, (a, b, e), (), everything - {e})

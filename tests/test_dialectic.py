@@ -80,3 +80,21 @@ def test_marking_law_holds_in_full_trees():
             expect = Mark.DEFEATED if any(c.mark is Mark.UNDEFEATED for c in n.children) else Mark.UNDEFEATED
             assert n.mark is expect
             stack.extend(n.children)
+
+
+def test_the_pruned_search_looks_one_move_ahead():
+    # q -< a has two blocking defeaters: B1 = {~q -< c; c -< d}, which the search meets first, and
+    # B2 = {~q -< g; g -< h}.  B1 has a reply (~c -< d, f properly defeats its sub-argument c -< d); B2 has
+    # none (its only attacker below it, ~g -< h, is blocking: no blocking after blocking).  Looking one
+    # move ahead, the search takes B2 at once as an undefeated leaf and never explores below B1.
+    text = "a. d. f. h. q -< a. ~q -< c. c -< d. ~c -< d, f. ~q -< g. g -< h. ~g -< h."
+    r = reasoner(text)
+    full = r.query("q", full=True, explain=True).trees[0]
+    heads = lambda node: {str(x.display.head) for x in node.argument.rules}  # noqa: E731
+    marks = {frozenset(heads(c)): c.mark for c in full.children}
+    assert marks == {frozenset({"~q", "c"}): Mark.DEFEATED, frozenset({"~q", "g"}): Mark.UNDEFEATED}
+    pruned = r.query("q", explain=True).trees[0]
+    (only,) = pruned.children
+    assert heads(only) == {"~q", "g"}
+    assert only.mark is Mark.UNDEFEATED and not only.children and pruned.mark is Mark.DEFEATED
+    assert pruned.pruned  # B1 was looked at and passed over

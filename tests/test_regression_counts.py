@@ -18,17 +18,23 @@ from helpers import PROGRAMS
 EXPECT = re.compile(r"^%\s*expect:\s*(?P<query>.+?)\s*=>")
 
 # program: (arguments built, tree nodes visited over all header queries, specificity comparisons,
-#           candidate argument sets examined)
+#           candidate argument sets examined).  The pruned search's one-move look-ahead (delp/dialectic.py,
+#           `_look`) trades comparisons for tree nodes: before it, (37, 27, 34, 45), (87, 96, 87, 109),
+#           (87, 96, 87, 109), (85, 100, 101, 132) and (99, 96, 111, 109).
 BOUNDS = {
-    "example1.delp": (37, 27, 34, 45),
-    "example2.delp": (87, 96, 87, 109),
-    "example3_khep1.delp": (87, 96, 87, 109),
-    "example3_khep1_modelling.delp": (85, 100, 101, 132),
-    "example3_khep2.delp": (99, 96, 111, 109),
+    "example1.delp": (37, 23, 34, 45),
+    "example2.delp": (87, 80, 144, 109),
+    "example3_khep1.delp": (87, 80, 144, 109),
+    "example3_khep1_modelling.delp": (85, 92, 157, 132),
+    "example3_khep2.delp": (99, 72, 129, 109),
 }
 # (ground rules the queries demanded, arguments, tree nodes, comparisons) for every choose(boxN) query of
-# a 16-box arena decision: before lazy classification of counter-arguments it took 2,932 comparisons
-ARENA_BOUND = (3_106, 460, 678, 728)
+# a 16-box arena decision: before lazy classification of counter-arguments it took 2,932 comparisons;
+# before the look-ahead (3_106, 460, 678, 728)
+ARENA_BOUND = (3_106, 460, 524, 1_398)
+# the same for the 16-box decision with modelling (level 1): before the look-ahead the depth-first search
+# visited 164,884 tree nodes (with 2,135 comparisons)
+ARENA_LEVEL1_BOUND = (3_257, 520, 1_016, 3_176)
 
 
 @pytest.mark.parametrize("name", sorted(BOUNDS))
@@ -46,8 +52,9 @@ def test_work_is_bounded(name):
     assert all(g <= b for g, b in zip(got, bound)), f"{name}: {got} exceeds {bound}"
 
 
-def test_arena_sized_work_is_bounded():
-    path = Path(__file__).parent / "data" / "arena16_level0.delp"
+@pytest.mark.parametrize("name, bound", [("arena16_level0.delp", ARENA_BOUND), ("arena16_level1.delp", ARENA_LEVEL1_BOUND)])
+def test_arena_sized_work_is_bounded(name, bound):
+    path = Path(__file__).parent / "data" / name
     r = Reasoner(Program.from_files([path]), grounding="demand")
     nodes = 0
     for i in range(1, 17):
@@ -55,4 +62,4 @@ def test_arena_sized_work_is_bounded():
         nodes += r.meter.tree_nodes
     s = r.stats()
     got = (s["ground_rules"], s["arguments_built"], nodes, s["comparisons"])
-    assert all(g <= b for g, b in zip(got, ARENA_BOUND)), f"{got} exceeds {ARENA_BOUND}"
+    assert all(g <= b for g, b in zip(got, bound)), f"{got} exceeds {bound}"

@@ -73,3 +73,15 @@ def test_shared_unions_in_a_dag_flatten_once_per_node():
     (top,) = solve((levels, 0), lambda l: by_head.get(l, ()), lambda l: leaves.get(l, ()), {})
     want = {by_head[(d, s)][0][1] for d in range(1, levels) for s in (0, 1)} | {by_head[(levels, 0)][0][1]}
     assert flat(top) == frozenset(want)
+
+
+from hypothesis import given, settings, strategies as st
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.frozensets(st.integers(0, 6), max_size=4), min_size=1, max_size=12))
+def test_minimize_is_the_set_of_minimal_members(sets):
+    """minimize(S) = {s ∈ S : no t ∈ S with t ⊊ s}, each once, ordered by size then sorted members."""
+    expected = sorted({s for s in sets if not any(t < s for t in sets)}, key=lambda s: (len(s), sorted(s)))
+    got = minimize(sets)
+    assert list(got) == expected if len(sets) > 1 else got == (sets[0],)
