@@ -84,6 +84,27 @@ class Closure:
                 return (lit, c) if not self.gp.literals[lit].negated else (c, lit)
         return None
 
+    def _index(self, drules: Iterable[int], agenda: list[int], counts: dict[int, int], heads) -> dict[int, list[int]]:
+        """Index the extra rules ``drules`` (those with a head in ``heads``; all if None) by their body
+        literals outside the base, for counter-based chaining: a rule's count is its number of such
+        literals, and the head of a rule with none goes on the agenda."""
+        rules, base = self.gp.rules, self.base
+        by_body: dict[int, list[int]] = {}
+        for rid in drules:
+            r = rules[rid]
+            if heads is not None and r.head not in heads:
+                continue
+            m = 0
+            for b in r.body:
+                if b not in base:
+                    m += 1
+                    by_body.setdefault(b, []).append(rid)
+            if m == 0:
+                agenda.append(r.head)
+            else:
+                counts[rid] = m
+        return by_body
+
     def extend(self, lits: Iterable[int] = (), drules: Iterable[int] = ()) -> frozenset[int]:
         """Literals derived from base ∪ ``lits`` with the strict rules and the rules ``drules``, minus the base."""
         key = (frozenset(lits), frozenset(drules))
@@ -96,19 +117,7 @@ class Closure:
         new: set[int] = set()
         agenda: list[int] = [l for l in key[0] if l not in base]
         counts: dict[int, int] = {}
-        # defeasible rules of the set: index their non-base body literals
-        d_by_body: dict[int, list[int]] = {}
-        for rid in key[1]:
-            r = rules[rid]
-            m = 0
-            for b in r.body:
-                if b not in base:
-                    m += 1
-                    d_by_body.setdefault(b, []).append(rid)
-            if m == 0:
-                agenda.append(r.head)
-            else:
-                counts[rid] = m
+        d_by_body = self._index(key[1], agenda, counts, None)
         missing = self.missing
         while agenda:
             lit = agenda.pop()
@@ -148,20 +157,7 @@ class Closure:
         rules = gp.rules
         agenda = [l for l in lits if l in relevant and l not in base]
         counts: dict[int, int] = {}
-        d_by_body: dict[int, list[int]] = {}
-        for rid in drules:
-            r = rules[rid]
-            if r.head not in relevant:
-                continue
-            m = 0
-            for b in r.body:
-                if b not in base:
-                    m += 1
-                    d_by_body.setdefault(b, []).append(rid)
-            if m == 0:
-                agenda.append(r.head)
-            else:
-                counts[rid] = m
+        d_by_body = self._index(drules, agenda, counts, relevant)
         missing = self.missing
         new: set[int] = set()
         while agenda:
