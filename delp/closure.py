@@ -84,6 +84,38 @@ class Closure:
                 return (lit, c) if not self.gp.literals[lit].negated else (c, lit)
         return None
 
+    def _chain(self, agenda: list[int], counts: dict[int, int], d_by_body: dict[int, list[int]], relevant, goal):
+        """Counter-based forward chaining from ``agenda`` (see `_index`): the literals derived outside the
+        base; only through rules with a head in ``relevant`` (all if None); None as soon as ``goal`` is
+        derived."""
+        gp, base, missing = self.gp, self.base, self.missing
+        rules = gp.rules
+        new: set[int] = set()
+        while agenda:
+            lit = agenda.pop()
+            if lit in base or lit in new:
+                continue
+            if lit == goal:
+                return None
+            new.add(lit)
+            for r in gp.strict_by_body.get(lit, ()):
+                head = rules[r].head
+                if relevant is not None and head not in relevant:
+                    continue
+                left = counts.get(r)
+                if left is None:
+                    left = missing[r]
+                left -= 1
+                counts[r] = left
+                if left == 0:
+                    agenda.append(head)
+            for r in d_by_body.get(lit, ()):
+                left = counts[r] - 1
+                counts[r] = left
+                if left == 0:
+                    agenda.append(rules[r].head)
+        return new
+
     def _index(self, drules: Iterable[int], agenda: list[int], counts: dict[int, int], heads) -> dict[int, list[int]]:
         """Index the extra rules ``drules`` (those with a head in ``heads``; all if None) by their body
         literals outside the base, for counter-based chaining: a rule's count is its number of such
@@ -111,33 +143,11 @@ class Closure:
         hit = self._cache.get(key)
         if hit is not None:
             return hit
-        gp = self.gp
-        rules = gp.rules
         base = self.base
-        new: set[int] = set()
         agenda: list[int] = [l for l in key[0] if l not in base]
         counts: dict[int, int] = {}
         d_by_body = self._index(key[1], agenda, counts, None)
-        missing = self.missing
-        while agenda:
-            lit = agenda.pop()
-            if lit in base or lit in new:
-                continue
-            new.add(lit)
-            for r in gp.strict_by_body.get(lit, ()):
-                left = counts.get(r)
-                if left is None:
-                    left = missing[r]
-                left -= 1
-                counts[r] = left
-                if left == 0:
-                    agenda.append(rules[r].head)
-            for r in d_by_body.get(lit, ()):
-                left = counts[r] - 1
-                counts[r] = left
-                if left == 0:
-                    agenda.append(rules[r].head)
-        result = frozenset(new)
+        result = frozenset(self._chain(agenda, counts, d_by_body, None, None))
         if len(self._cache) > 200_000:
             self._cache.clear()
         self._cache[key] = result
@@ -153,37 +163,10 @@ class Closure:
         base = self.base
         if goal in base:
             return True
-        gp = self.gp
-        rules = gp.rules
         agenda = [l for l in lits if l in relevant and l not in base]
         counts: dict[int, int] = {}
         d_by_body = self._index(drules, agenda, counts, relevant)
-        missing = self.missing
-        new: set[int] = set()
-        while agenda:
-            lit = agenda.pop()
-            if lit in new:
-                continue
-            if lit == goal:
-                return True
-            new.add(lit)
-            for r in gp.strict_by_body.get(lit, ()):
-                head = rules[r].head
-                if head not in relevant:
-                    continue
-                left = counts.get(r)
-                if left is None:
-                    left = missing[r]
-                left -= 1
-                counts[r] = left
-                if left == 0:
-                    agenda.append(head)
-            for r in d_by_body.get(lit, ()):
-                left = counts[r] - 1
-                counts[r] = left
-                if left == 0:
-                    agenda.append(rules[r].head)
-        return False
+        return self._chain(agenda, counts, d_by_body, relevant, goal) is None
 
     def is_consistent(self, new: frozenset[int]) -> bool:
         """Is base ∪ new free of complementary pairs (the base itself being consistent)?"""
