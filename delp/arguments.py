@@ -19,14 +19,16 @@ from .support import Family, flat, solve
 class Arg:
     """An argument: its defeasible rules (ground rule ids), its conclusion, and — computed on first use —
     ``derived``, the closure of Π ∪ A beyond the closure of Π.  Identity is the engine's: one object per
-    (rules, conclusion)."""
+    (rules, conclusion).  ``rule_set`` numbers the distinct rule sets: arguments for different conclusions
+    with the same rules (through a strict rule, ⟨A, h⟩ and ⟨A, q⟩) share it."""
 
-    __slots__ = ("id", "rules", "conclusion", "_derived", "_closure")
+    __slots__ = ("id", "rules", "conclusion", "rule_set", "_derived", "_closure")
 
-    def __init__(self, id: int, rules: frozenset[int], conclusion: int, closure: Closure) -> None:
+    def __init__(self, id: int, rules: frozenset[int], conclusion: int, closure: Closure, rule_set: int = 0) -> None:
         self.id = id
         self.rules = rules
         self.conclusion = conclusion
+        self.rule_set = rule_set
         self._derived: frozenset[int] | None = None
         self._closure = closure
 
@@ -57,6 +59,7 @@ class ArgumentBase:
         self._families: dict[int, Family] = {}
         self._args: dict[int, tuple[Arg, ...]] = {}
         self._by_key: dict[tuple[frozenset[int], int], Arg] = {}
+        self._rule_sets: dict[frozenset[int], int] = {}  # distinct rule sets, numbered (Arg.rule_set)
         self.all: list[Arg] = []
         self._rules_for: dict[int, list[tuple[tuple[int, ...], int | None]]] = {}
         # literals from which strict rules may lead to a literal whose complement is derivable too
@@ -152,7 +155,8 @@ class ArgumentBase:
         key = (rules, lit)
         a = self._by_key.get(key)
         if a is None:
-            a = Arg(len(self.all), rules, lit, self.closure)
+            rs = self._rule_sets.setdefault(rules, len(self._rule_sets))
+            a = Arg(len(self.all), rules, lit, self.closure, rs)
             self._by_key[key] = a
             self.all.append(a)
             self.meter.add_arguments(1)

@@ -138,8 +138,8 @@ def _extend(d: Defeat, line: list, supp: frozenset[int], interf: frozenset[int],
     full, _, _, ksupp, kinterf = key
     a = d.attacker
     if len(line) % 2 == 0:
-        return supp | a.rules, interf, (full, a.id, d.kind, ksupp | {a.id}, kinterf)
-    return supp, interf | a.rules, (full, a.id, d.kind, ksupp, kinterf | {a.id})
+        return supp | a.rules, interf, (full, a.id, d.kind, ksupp | {a.rule_set}, kinterf)
+    return supp, interf | a.rules, (full, a.id, d.kind, ksupp, kinterf | {a.rule_set})
 
 
 class Dialectic:
@@ -159,15 +159,15 @@ class Dialectic:
         self._defeaters: dict[int, tuple[Defeat, ...]] = {}
         self._non_defeaters: dict[int, tuple[NotADefeater, ...]] = {}
         self._concordant: dict[frozenset[int], bool] = {}
-        # Marked subtrees by line state (see `tree`): (full, argument, defeat kind, supporting argument ids,
-        # interfering argument ids) -> Node.
+        # Marked subtrees by line state (see `tree`): (full, argument id, defeat kind, rule sets of the
+        # supporting arguments, rule sets of the interfering arguments) -> Node.
         self._subtrees: dict[tuple, Node] = {}
         self._ordered: dict[int, tuple[Defeat, ...]] = {}
         self._lazy: dict[int, _Lazy] = {}
         self._attackers: dict[int, int] = {}
         self._supers: dict[int, list] = {}
         self._proper_count: dict[int, int] = {}
-        self._concordant_with: dict[tuple[frozenset[int], int], bool] = {}  # (side's argument ids, argument)
+        self._concordant_with: dict[tuple[frozenset[int], int], bool] = {}  # (rule sets of a side, argument)
 
     # --- defeat ---------------------------------------------------------------------------------
     def defeaters(self, target: Arg) -> tuple[Defeat, ...]:
@@ -237,17 +237,19 @@ class Dialectic:
     def tree(self, root: Arg, full: bool = False) -> Node:
         """The dialectical tree of ``root``, marked; pruned unless ``full``.
 
-        The subtree below a node depends on the line above it only through the line's *state*: which
-        arguments are on the supporting side and which on the interfering side (these decide concordance
-        and sub-argument repetition for every later argument) and whether the node is a blocking defeater
-        (Def. 4.7).  Lines that reach the same argument in the same state — permutations of the same
-        arguments — therefore have the same subtree, which is built once and shared.
+        The subtree below a node depends on the line above it only through the line's *state*: the rule
+        sets of the arguments on the supporting side and of those on the interfering side (these decide
+        concordance and sub-argument repetition for every later argument: both look at an argument's rules
+        only, not at its conclusion) and whether the node is a blocking defeater (Def. 4.7).  Lines that
+        reach the same argument in the same state therefore have the same subtree, which is built once and
+        shared: permutations of the same arguments, and lines that differ only in arguments with the same
+        rules and another conclusion (⟨A, pref(a, b)⟩ and, through a strict rule, ⟨A, choose(a)⟩).
         """
         meter = self.meter
         memo = self._subtrees
         if len(memo) > 500_000:
             memo.clear()
-        root_key = (full, root.id, None, frozenset((root.id,)), frozenset())
+        root_key = (full, root.id, None, frozenset((root.rule_set,)), frozenset())
         hit = memo.get(root_key)
         if hit is not None:
             meter.add_tree_node()
@@ -436,8 +438,9 @@ class Dialectic:
         return Defeat(attacker, DefeatKind.BLOCKING, blocking) if blocking is not None else None
 
     def _containing(self, a: Arg) -> set[int]:
-        """Ids of the arguments built so far of which ``a`` is a sub-argument (itself included); kept up
-        to date as arguments are built, so a sub-argument test against a line is one set intersection."""
+        """The rule sets (`Arg.rule_set`) of the arguments built so far of which ``a`` is a sub-argument
+        (its own included); kept up to date as arguments are built, so a sub-argument test against a line
+        is one set intersection."""
         got = self._supers.get(a.id)
         every = self.args.all
         if got is None:
@@ -447,7 +450,7 @@ class Dialectic:
             rules = a.rules
             for x in every[seen:]:
                 if rules <= x.rules:
-                    ids.add(x.id)
+                    ids.add(x.rule_set)
             got[1] = len(every)
         return ids
 
@@ -455,7 +458,7 @@ class Dialectic:
         if kinds[-1] is DefeatKind.BLOCKING and d.kind is DefeatKind.BLOCKING:
             return Rejection.BLOCKING_AFTER_BLOCKING
         a = d.attacker
-        _, _, _, ksupp, kinterf = key  # the ids of the line's arguments, by side
+        _, _, _, ksupp, kinterf = key  # the rule sets of the line's arguments, by side
         if len(line) < 12:
             rules = a.rules
             for earlier in line:

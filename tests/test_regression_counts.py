@@ -33,8 +33,10 @@ BOUNDS = {
 # before the look-ahead (3_106, 460, 678, 728)
 ARENA_BOUND = (3_106, 460, 524, 1_398)
 # the same for the 16-box decision with modelling (level 1): before the look-ahead the depth-first search
-# visited 164,884 tree nodes (with 2,135 comparisons)
-ARENA_LEVEL1_BOUND = (3_257, 520, 1_016, 3_176)
+# visited 164,884 tree nodes (with 2,135 comparisons); before line states were keyed by rule sets (so that
+# ⟨A, pref(X, Y)⟩ and ⟨A, choose(X)⟩, one argument's rules through strict rule (98), share the subtrees
+# below them) 1,016 nodes
+ARENA_LEVEL1_BOUND = (3_257, 520, 750, 3_176)
 
 
 @pytest.mark.parametrize("name", sorted(BOUNDS))
