@@ -168,6 +168,38 @@ class Closure:
         d_by_body = self._index(drules, agenda, counts, relevant)
         return self._chain(agenda, counts, d_by_body, relevant, goal) is None
 
+    def consistent_union(self, closed: frozenset[int], lits: frozenset[int]) -> bool:
+        """Is base ∪ ``closed`` ∪ ``lits``, closed under the strict rules, free of complementary pairs?
+
+        ``closed`` must be consistent and closed with the base (base ∪ closed is its own strict closure,
+        as an `extend` result is), and so must ``lits``.  Then only strict rules with body literals on both
+        sides can add anything, so the chaining starts from ``lits`` alone and checks each rule's body
+        directly: the cost is that of ``lits`` and the rules it touches, not of ``closed``."""
+        base, comp = self.base, self.comp
+        gp = self.gp
+        rules = gp.rules
+        new: set[int] = set()
+        agenda = [l for l in lits if l not in closed]
+        while agenda:
+            lit = agenda.pop()
+            if lit in new or lit in closed or lit in base:
+                continue
+            c = comp[lit]
+            if c in new or c in closed or c in base:
+                return False
+            new.add(lit)
+            for r in gp.strict_by_body.get(lit, ()):
+                rule = rules[r]
+                head = rule.head
+                if head in new or head in closed or head in base:
+                    continue
+                for b in rule.body:
+                    if b not in new and b not in closed and b not in base:
+                        break
+                else:
+                    agenda.append(head)
+        return True
+
     def is_consistent(self, new: frozenset[int]) -> bool:
         """Is base ∪ new free of complementary pairs (the base itself being consistent)?"""
         comp = self.comp

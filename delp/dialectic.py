@@ -168,6 +168,7 @@ class Dialectic:
         self._supers: dict[int, list] = {}
         self._proper_count: dict[int, int] = {}
         self._concordant_with: dict[tuple[frozenset[int], int], bool] = {}  # (rule sets of a side, argument)
+        self._side_closure: dict[frozenset[int], frozenset[int]] = {}  # rule sets of a side -> its closure
 
     # --- defeat ---------------------------------------------------------------------------------
     def defeaters(self, target: Arg) -> tuple[Defeat, ...]:
@@ -249,6 +250,7 @@ class Dialectic:
         memo = self._subtrees
         if len(memo) > 500_000:
             memo.clear()
+            self._side_closure.clear()
         root_key = (full, root.id, None, frozenset((root.rule_set,)), frozenset())
         hit = memo.get(root_key)
         if hit is not None:
@@ -473,7 +475,12 @@ class Dialectic:
         ck = (kside, a.id)
         ok = self._concordant_with.get(ck)
         if ok is None:
-            ok = self._concordant_with[ck] = self.concordant(side | a.rules)
+            # Π ∪ side ∪ A: every rule of the side and of A fires (each argument is a derivation from Π),
+            # so its closure is the strict closure of the side's closure and A's, checked incrementally
+            closed = self._side_closure.get(kside)
+            if closed is None:
+                closed = self._side_closure[kside] = self.closure.extend((), side)
+            ok = self._concordant_with[ck] = self.closure.consistent_union(closed, a.derived)
         if not ok:
             return Rejection.NOT_CONCORDANT
         return None

@@ -122,3 +122,37 @@ def test_derives_chains_through_rules_with_several_premises_and_stops_at_the_goa
     assert not c.derives(x, (a, b, e), (), everything)  # only through the defeasible rule
     # confined to the relevant literals: without e among them, d is out of reach
     assert not c.derives(d, (a, b, e), (), everything - {e})
+
+
+# --- incremental concordance (Closure.consistent_union) ----------------------------------------------
+@settings(max_examples=200, deadline=None)
+@given(strict_programs(), st.data())
+def test_consistent_union_agrees_with_the_closure_of_the_union(case, data):
+    """For two sets of defeasible rules S and A that each fire from Π (as the rules of a line's side and
+    of an argument do), base ∪ closure(S) ∪ closure(A), closed again under the strict rules, is
+    contradictory exactly when the closure of S ∪ A is: `consistent_union` checks it from A's side only."""
+    text, _extra, _goal = case
+    gp = ground(Program.from_text(text))
+    c = Closure(gp, None)
+    assume(c.contradiction() is None)
+    drules = [r.id for r in gp.rules if r.is_defeasible]
+
+    def fires(rs):  # every rule of rs fires from the base with rs (so each is a derivation)
+        got = c.base | c.extend((), rs)
+        return all(all(b in got for b in gp.rules[r].body) for r in rs)
+
+    s = data.draw(st.lists(st.sampled_from(drules), unique=True) if drules else st.just([]))
+    a = data.draw(st.lists(st.sampled_from(drules), unique=True) if drules else st.just([]))
+    assume(fires(s) and fires(a))
+    closed_s, closed_a = c.extend((), s), c.extend((), a)
+    assume(c.is_consistent(closed_s) and c.is_consistent(closed_a))
+    assert c.consistent_union(closed_s, closed_a) == c.is_consistent(c.extend((), set(s) | set(a)))
+
+
+def test_consistent_union_finds_a_contradiction_through_a_rule_with_premises_on_both_sides():
+    gp = ground(Program.from_text("a. p -< a. q -< a. ~r <- a. r <- p, q."))
+    c = Closure(gp, None)
+    rp, rq = sorted(r.id for r in gp.rules if r.is_defeasible)
+    # neither side alone derives r; together p and q fire r <- p, q, against the strict ~r
+    assert c.consistent_union(c.extend((), (rp,)), frozenset()) and c.consistent_union(frozenset(), c.extend((), (rq,)))
+    assert not c.consistent_union(c.extend((), (rp,)), c.extend((), (rq,)))
