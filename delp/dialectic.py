@@ -32,6 +32,12 @@ from .conflict import Conflicts
 from .criteria import Criterion
 
 
+CERTIFY_ATTEMPTS = 2  # certificates tried per argument before giving up on it (`Dialectic._certify`)
+CERTIFY_LIMIT = 512  # replies a certificate may hold
+CERTIFY_AFTER = 128  # tree nodes a query visits before certificates are tried (`Dialectic._certifying`)
+CERTIFY_WIDE = 24  # or attackers of a node from which they are tried at once
+
+
 class DefeatKind(str, Enum):
     PROPER = "proper"
     BLOCKING = "blocking"
@@ -78,6 +84,8 @@ class Node:
     # refused too (blocking after blocking) without being looked at one by one
     defeats: tuple = ()
     examined: int = 0
+    # marked U by a certificate (`Dialectic._certificate`) instead of by exploring its defeaters
+    certified: bool = False
 
     @property
     def rejected(self) -> list[tuple[Defeat, Rejection]]:
@@ -169,6 +177,8 @@ class Dialectic:
         self._proper_count: dict[int, int] = {}
         self._concordant_with: dict[tuple[frozenset[int], int], bool] = {}  # (rule sets of a side, argument)
         self._side_closure: dict[frozenset[int], frozenset[int]] = {}  # rule sets of a side -> its closure
+        self._cert_fails: dict[int, int] = {}  # argument -> certificates that failed for it
+        self._leaf_replies: dict[int, Arg | None] = {}
 
     # --- defeat ---------------------------------------------------------------------------------
     def defeaters(self, target: Arg) -> tuple[Defeat, ...]:
@@ -235,8 +245,10 @@ class Dialectic:
         return got
 
     # --- trees ----------------------------------------------------------------------------------
-    def tree(self, root: Arg, full: bool = False) -> Node:
-        """The dialectical tree of ``root``, marked; pruned unless ``full``.
+    def tree(self, root: Arg, full: bool = False, certify: bool = False) -> Node:
+        """The dialectical tree of ``root``, marked; pruned unless ``full``.  With ``certify`` (pruned trees
+        only) a node may be marked U by a certificate instead of by its subtree (`_certificate`): the marks
+        are the same, but such a node has no children to show — for answers that keep no trees.
 
         The subtree below a node depends on the line above it only through the line's *state*: the rule
         sets of the arguments on the supporting side and of those on the interfering side (these decide
@@ -251,7 +263,9 @@ class Dialectic:
         if len(memo) > 500_000:
             memo.clear()
             self._side_closure.clear()
-        root_key = (full, root.id, None, frozenset((root.rule_set,)), frozenset())
+        certify = certify and not full
+        mode = "certify" if certify else full  # memo keys: trees of different modes are not shared
+        root_key = (mode, root.id, None, frozenset((root.rule_set,)), frozenset())
         hit = memo.get(root_key)
         if hit is not None:
             meter.add_tree_node()
@@ -268,6 +282,12 @@ class Dialectic:
             if not full and not looked:
                 frame[8] = True
                 if self._look(frame):
+                    memo[key] = node
+                    stack.pop()
+                    continue
+                if certify and self._certify(frame):
+                    node.mark = Mark.UNDEFEATED
+                    node.certified = node.pruned = True
                     memo[key] = node
                     stack.pop()
                     continue
@@ -298,7 +318,7 @@ class Dialectic:
             shared = memo.get(ckey)
             if shared is not None:
                 node.children.append(
-                    Node(d.attacker, d, shared.children, shared.mark, shared.refused, shared.pruned, shared.defeats, shared.examined)
+                    Node(d.attacker, d, shared.children, shared.mark, shared.refused, shared.pruned, shared.defeats, shared.examined, shared.certified)
                 )
                 continue
             cseq = self._sequence(d.attacker, full)
@@ -325,10 +345,13 @@ class Dialectic:
         memo = self._subtrees
         refused: list[tuple[int, Defeat, Rejection]] = []
         skipped = False
+        certify = key[0] == "certify"
+        collect = None  # whether to keep candidates for certificates (decided at the first one)
+        candidates: list[tuple[int, Defeat, frozenset[int], tuple, int]] = []  # for certificates
         while True:
             at, d = self._next(seq, cursor, after_blocking)
             if d is None:
-                return False
+                break
             cursor = at + 1
             why = self._acceptable(d, line, kinds, supp, interf, key)
             if why is not None:
@@ -340,20 +363,160 @@ class Dialectic:
                 if shared.mark is Mark.DEFEATED:
                     skipped = True
                     continue
-                child = Node(d.attacker, d, shared.children, shared.mark, shared.refused, shared.pruned, shared.defeats, shared.examined)
+                child = Node(d.attacker, d, shared.children, shared.mark, shared.refused, shared.pruned, shared.defeats, shared.examined, shared.certified)
             else:
                 child = self._leaf(d, line + [d.attacker], kinds + [d.kind], nsupp, ninterf, ckey)
                 if child is None:
                     skipped = True
+                    if certify:
+                        if collect is None:
+                            collect = self._certifying(seq)
+                        if collect:
+                            candidates.append((at, d, nsupp if len(line) % 2 == 0 else ninterf, ckey, len(refused)))
                     continue
                 memo[ckey] = child
-            self.meter.add_tree_node()
-            node.children.append(child)
-            node.refused.extend(refused)
-            node.mark = Mark.DEFEATED
-            node.examined = cursor
-            node.pruned = skipped or _more(seq, cursor)
+            return self._settled_by(node, child, refused, seq, cursor, skipped)
+        # with certificates: a defeater shown undefeated by one (`_certificate`) settles the node too —
+        # tried where the depth-first search would branch widely, not where it is cheap anyway
+        for at, d, side, ckey, nref in candidates:
+            a = d.attacker
+            if self._cert_fails.get(a.id, 0) >= CERTIFY_ATTEMPTS:
+                continue
+            if not self._certificate(a, line + [a], d.kind is DefeatKind.BLOCKING, side):
+                self._cert_fails[a.id] = self._cert_fails.get(a.id, 0) + 1
+                continue
+            child = Node(a, d, defeats=_done(self._sequence(a, False)), pruned=True, certified=True)
+            memo[ckey] = child
+            return self._settled_by(node, child, refused[:nref], seq, at + 1, True)
+        return False
+
+    def _settled_by(self, node: Node, child: Node, refused: list, seq, cursor: int, skipped: bool) -> bool:
+        """Make the undefeated ``child`` the only child of ``node`` (found by `_look`): ``node`` is D."""
+        self.meter.add_tree_node()
+        node.children.append(child)
+        node.refused.extend(refused)
+        node.mark = Mark.DEFEATED
+        node.examined = cursor
+        node.pruned = skipped or _more(seq, cursor)
+        return True
+
+    # --- certificates ---------------------------------------------------------------------------
+    def _certify(self, frame: list) -> bool:
+        """Try `_certificate` for the node of ``frame``; an argument whose certificates failed twice is not
+        tried again (the attempts cost full classifications)."""
+        node, line, kinds, supp, interf = frame[:5]
+        top = node.argument
+        fails = self._cert_fails.get(top.id, 0)
+        if fails >= CERTIFY_ATTEMPTS or not self._certifying(frame[5]):
+            return False
+        ours = supp if (len(line) - 1) % 2 == 0 else interf
+        if self._certificate(top, line, kinds[-1] is DefeatKind.BLOCKING, ours):
             return True
+        self._cert_fails[top.id] = fails + 1
+        return False
+
+    def _certifying(self, seq) -> bool:
+        """Are certificates worth trying at a node with defeat sequence ``seq``?  Where the node has
+        `CERTIFY_WIDE` attackers or more, or once the query's search has visited `CERTIFY_AFTER` nodes: a
+        small tree is cheaper to explore than to certify (a certificate classifies every defeater of its
+        members)."""
+        return self.meter.tree_nodes >= CERTIFY_AFTER or (type(seq) is _Lazy and len(seq.groups) >= CERTIFY_WIDE)
+
+    def _certificate(self, top: Arg, line: list[Arg], top_blocking: bool, ours: frozenset[int]) -> bool:
+        """Is the node of ``top``, last in ``line``, undefeated — shown by a reply strategy instead of by
+        its subtree?
+
+        A certificate is a set 𝒮 of our arguments (``top`` and replies) and a set ℐ of opponent arguments
+        with, for each I in ℐ, a proper defeater S(I) in 𝒮, such that every defeater of every member of 𝒮
+        either is in ℐ, or could never follow in a line (blocking after the blocking ``top``; a sub-argument
+        of an argument of ``line``), or is *refuted*: it has a proper defeater L that has no defeater at
+        all.  And every reply may always follow: S is one-to-one; no S(I) and no L is a sub-argument of an
+        argument of ``line``, 𝒮 or ℐ (nor L of the argument it refutes); Π with the rules of our side of
+        ``line``, of 𝒮 and of any one L is non-contradictory.  Then, in every line that continues ``line``
+        by opponent arguments each answered at once by its reply, each member of 𝒮 is undefeated (by
+        induction on the members of ℐ not yet in the line: each acceptable defeater of it is in ℐ, answered
+        by an acceptable S(I), undefeated with one member fewer left, or is refuted by an acceptable leaf
+        L), so ``top`` is (Def. 5.2: a node is U iff every child is D; a child is D if one of its own
+        children is U).  A certificate is a sufficient condition, found greedily (the first reply that
+        fits); when there is none the search goes on as usual.  It settles in |𝒮| classifications
+        what the tree would explore in one subtree per subset of ℐ — the arena's alike blocking
+        defeaters (docs/semantics.md, *Where the trees stay exponential*)."""
+        meter = self.meter
+        ours_rules = set(ours)
+        members = [top]
+        ids = {top.id}
+        rule_sets = {top.rule_set}
+        opponents: dict[int, Arg] = {}
+        refuted: dict[int, tuple[Arg, Arg]] = {}
+        i = 0
+        while i < len(members):
+            s = members[i]
+            i += 1
+            meter.tick_time()
+            for d in self.defeaters(s):
+                a = d.attacker
+                if a.id in opponents or a.id in refuted:
+                    continue
+                if s is top and top_blocking and d.kind is DefeatKind.BLOCKING:
+                    continue
+                if any(a.rules <= x.rules for x in line):
+                    continue
+                leaf = self._leaf_reply(a)
+                if leaf is not None:
+                    refuted[a.id] = (a, leaf)
+                    continue
+                reply = None
+                for e in self.defeaters(a):
+                    r = e.attacker
+                    if e.kind is DefeatKind.PROPER and r.id not in ids and r.rule_set not in rule_sets:
+                        if not any(r.rules <= x.rules for x in line) and self._answerable(r, line):
+                            reply = r
+                            break
+                if reply is None:
+                    return False
+                opponents[a.id] = a
+                members.append(reply)
+                ids.add(reply.id)
+                rule_sets.add(reply.rule_set)
+                ours_rules |= reply.rules
+                if len(members) > CERTIFY_LIMIT:
+                    return False
+        every = [*line, *members[1:], *opponents.values()]
+        for r in members[1:]:
+            if any(r.rules <= x.rules for x in every if x is not r):
+                return False
+        ours_all = frozenset(ours_rules)
+        if not self.concordant(ours_all):
+            return False
+        for a, leaf in refuted.values():
+            if leaf.rules <= a.rules or any(leaf.rules <= x.rules for x in every):
+                return False
+            if not leaf.rules <= ours_all and not self.concordant(ours_all | leaf.rules):
+                return False
+        return True
+
+    def _answerable(self, r: Arg, line: list[Arg]) -> bool:
+        """Can a certificate hold the reply ``r`` — has each of its defeaters that may follow a proper
+        defeater?  (One without could never be answered: the first reply that fails this is passed over.)"""
+        for d in self.defeaters(r):
+            a = d.attacker
+            if any(a.rules <= x.rules for x in line):
+                continue
+            if not any(e.kind is DefeatKind.PROPER for e in self.defeaters(a)):
+                return False
+        return True
+
+    def _leaf_reply(self, a: Arg) -> Arg | None:
+        """The first proper defeater of ``a`` that has no defeater at all, if any (line-independent)."""
+        got = self._leaf_replies.get(a.id, False)
+        if got is False:
+            got = None
+            for e in self.defeaters(a):
+                if e.kind is DefeatKind.PROPER and not self.defeaters(e.attacker):
+                    got = e.attacker
+                    break
+            self._leaf_replies[a.id] = got
+        return got
 
     def _leaf(self, d: Defeat, line: list[Arg], kinds: list, supp: frozenset[int], interf: frozenset[int], key) -> Node | None:
         """The node of defeater ``d`` in the line ``line`` (which ends with it) if no defeater of it may

@@ -178,7 +178,7 @@ class Reasoner:
         warranting: Argument | None = None
         for side, args in ((Status.YES, pro), (Status.NO, con)):
             for a in args:
-                node = self.dialectic.tree(a, full=full)
+                node = self.dialectic.tree(a, full=full, certify=not keep_trees)
                 if keep_trees:
                     trees.append(self._tree(node))
                 if node.mark is Mark.UNDEFEATED and warranting is None and status is Status.UNDECIDED:

@@ -98,3 +98,98 @@ def test_the_pruned_search_looks_one_move_ahead():
     assert heads(only) == {"~q", "g"}
     assert only.mark is Mark.UNDEFEATED and not only.children and pruned.mark is Mark.DEFEATED
     assert pruned.pruned  # B1 was looked at and passed over
+
+
+# --- certificates (Dialectic._certificate) -------------------------------------------------------------
+import pytest
+from hypothesis import HealthCheck, assume, given, settings
+
+import delp.dialectic as dialectic
+from delp import Budget, BudgetExceeded, ContradictoryStrictPart, Program, Reasoner
+from strategies import all_literals, clauses, unary_programs
+
+
+def alike_defeaters(k: int) -> str:
+    """The shape of the arena's alike blocking defeaters (docs/semantics.md): the root c -< g is blocked
+    by each of the k arguments ~c -< b(i); the only proper defeater of ~c -< b(i) is c -< b(i), e(i)
+    (more specific), and that one is blocked by every ~c -< b(j) with j ≠ i."""
+    facts = "g. " + " ".join(f"b({i}). e({i})." for i in range(1, k + 1))
+    return facts + " c -< g. c -< b(X), e(X). ~c -< b(X)."
+
+
+def test_alike_defeaters_agree_with_the_full_tree():
+    # small enough for full trees: the answer without certificates (explain) is the one with them
+    for k in range(1, 6):
+        r = Reasoner(Program.from_text(alike_defeaters(k)))
+        assert r.query("c").status is r.query("c", explain=True, full=True).status
+
+
+def test_a_certificate_settles_alike_defeaters_without_the_exponential_tree():
+    # c is warranted: whichever ~c -< b(i) the line takes next, c -< b(i), e(i) answers it properly and is
+    # blocked only by the ~c -< b(j) not yet in the line, so every line ends with our argument.  The tree
+    # proves it once per subset of the 40 defeaters; the reply strategy "b(i) is answered by c -< b(i),
+    # e(i)" proves it at once.
+    r = Reasoner(Program.from_text(alike_defeaters(40)), budget=Budget(max_tree_nodes=100))
+    assert str(r.query("c").status) == "YES"
+    assert r.meter.tree_nodes == 1
+    # explain keeps the trees, which certificates do not build: the same query exceeds the budget
+    with pytest.raises(BudgetExceeded):
+        r.query("c", explain=True)
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(clauses())
+def test_answers_with_certificates_everywhere_equal_full_tree_answers(cls):
+    # with the thresholds at 0, every node where the search would branch tries a certificate first
+    try:
+        r = Reasoner(Program.from_text("\n".join(cls)))
+    except ContradictoryStrictPart:
+        assume(False)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(dialectic, "CERTIFY_AFTER", 0)
+        mp.setattr(dialectic, "CERTIFY_WIDE", 0)
+        certified = {l: r.query(l).status for l in all_literals()}
+    assert certified == {l: r.query(l, full=True, explain=True).status for l in all_literals()}
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(unary_programs())
+def test_certified_answers_equal_tree_answers_on_programs_with_alike_arguments(case):
+    text, queries = case
+    budget = Budget(max_tree_nodes=20_000, max_arguments=5_000)
+    try:
+        r = Reasoner(Program.from_text(text), budget=budget)
+        trees = {q: r.query(q, explain=True).status for q in queries}  # explain: no certificates
+    except (ContradictoryStrictPart, BudgetExceeded):
+        assume(False)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(dialectic, "CERTIFY_AFTER", 0)
+        mp.setattr(dialectic, "CERTIFY_WIDE", 0)
+        r = Reasoner(Program.from_text(text), budget=budget)
+        assert {q: r.query(q).status for q in queries} == trees
+
+
+def test_a_certificate_answers_a_blocking_defeater_only_properly():
+    # a -< x, a -< z and ~a -< y block each other.  The only proper defeater of ~a -< y is P = {a -< y, m;
+    # m -< w} (more specific), and P is defeated by the undefeated leaf ~m -< w, v.  Below the blocking
+    # ~a -< y only a proper defeater may follow (Def. 4.7), so under a -< x the defeater ~a -< y has one
+    # child, P, which is D: ~a -< y is U and a -< x is D; so is a -< z, and so is P.  a is not warranted,
+    # and neither is ~a (a -< x answers ~a -< y with nothing after it).  A certificate that took the
+    # blocking a -< z as the reply to ~a -< y would wrongly make a -< x undefeated.
+    r = Reasoner(Program.from_text("x. y. z. w. v. a -< x. ~a -< y. a -< z. a -< y, m. m -< w. ~m -< w, v."))
+    tree = r.query("a", explain=True, full=True)
+    assert str(tree.status) == "UNDECIDED" and all(t.mark is Mark.DEFEATED for t in tree.trees)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(dialectic, "CERTIFY_AFTER", 0)
+        mp.setattr(dialectic, "CERTIFY_WIDE", 0)
+        assert str(r.query("a").status) == "UNDECIDED"
+        assert str(r.query("~a").status) == "UNDECIDED"
+    # the certificates themselves (the search above settles a -< x by one for ~a -< y first)
+    def argument(lit, *rules):
+        (got,) = [x for x in r.args.arguments(r.gp.index[r.parse(lit)]) if {str(r.gp.rules[i]) for i in x.rules} == set(rules)]
+        return got
+
+    ax, ay = argument("a", "a -< x"), argument("~a", "~a -< y")
+    d = r.dialectic
+    assert not d._certificate(ax, [ax], False, ax.rules)  # a -< x is D: no certificate may say U
+    assert d._certificate(ay, [ax, ay], True, ay.rules)  # ~a -< y under a -< x is U: P is refuted by a leaf
