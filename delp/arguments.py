@@ -68,8 +68,9 @@ class ArgumentBase:
         self._rules_seen = 0
         self._touches: dict[frozenset[int], bool] = {frozenset(): False}
         self._empty: Family = (frozenset(),)
-        base = closure.base
-        self._leaf = lambda l: self._empty if l in base else ()
+        base, empty = closure.base, self._empty
+        # no reference to self in these: the memo must not be cyclic (it is freed when its Reasoner is)
+        self._leaf = lambda l: empty if l in base else ()
         self._settled = lambda l: l in base
         self.sync()
 

@@ -461,19 +461,15 @@ class DemandGrounder:
                 todo.append((k + 1, nb))
 
     # --- the ground program -----------------------------------------------------------------------
-    def _shower(self, rule: Rule, vs: tuple, binding: tuple, hid: int):
-        """A function building the ground rule as written (for display), on first use."""
+    @staticmethod
+    def _shower(rule: Rule, vs: tuple, binding: tuple):
+        """A function building the ground rule as written (for display), on first use.  It holds the
+        rule and its binding only — nothing that refers back to the ground program, so that a dropped
+        `Reasoner` is freed by reference counting, without waiting for the cyclic collector."""
 
         def show() -> Rule:
-            env = {v: self._const(x) for v, x in zip(vs, binding)}
-            gp = self.gp
-            shown = []
-            for b in rule.body:
-                if type(b) is Literal:
-                    shown.append(gp.literals[self._intern(_key(b), tuple([x.value for x in b.substitute(env).args]))])
-                else:
-                    shown.append(b.substitute(env))
-            return Rule(gp.literals[hid], tuple(shown), rule.kind, rule.label, rule.position)
+            env = {v: Const(x) for v, x in zip(vs, binding)}
+            return Rule(rule.head.substitute(env), tuple(b.substitute(env) for b in rule.body), rule.kind, rule.label, rule.position)
 
         return show
 
@@ -525,7 +521,7 @@ class DemandGrounder:
                     gp.facts.append(hid)
                 continue
             gr = GroundRule(
-                len(gp.rules), hid, tuple(body_ids), kind, self._shower(rule, vs, binding, hid), ri, rule.label
+                len(gp.rules), hid, tuple(body_ids), kind, self._shower(rule, vs, binding), ri, rule.label
             )
             if not keep_instance(gp, self._seen_rules, ident, gr, first_id):
                 continue

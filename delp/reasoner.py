@@ -251,82 +251,11 @@ class Reasoner:
     def public(self, a: Arg) -> Argument:
         got = self._public.get(a.id)
         if got is None:
-            got = Argument(a.id, self.gp.lit(a.conclusion), a.rules, lambda: self._view(a))
+            gp, closure = self.gp, self.closure  # not self: a cached view must not make the Reasoner cyclic
+            got = Argument(a.id, gp.lit(a.conclusion), a.rules, lambda: _view(gp, closure, a))
             self._public[a.id] = got
         return got
 
-    def _view(self, a: Arg) -> tuple[tuple[GroundRule, ...], tuple[Step, ...]]:
-        """An argument's rules, top-down along its derivation, and the derivation's steps."""
-        steps = self._derivation(a)
-        seen: set[int] = set()
-        ordered: list[GroundRule] = []
-        # top-down: walk the steps from the conclusion back to the premises
-        for st in reversed(steps):
-            r = st.rule
-            if r is not None and r.kind is RuleKind.DEFEASIBLE and r.id not in seen:
-                seen.add(r.id)
-                ordered.append(r)
-        for rid in sorted(a.rules, key=self.gp.rule_key):  # safety: every rule of A appears (minimality guarantees it)
-            if rid not in seen:
-                ordered.append(self.gp.rules[rid])
-        return tuple(ordered), tuple(steps)
-
-    def _derivation(self, a: Arg) -> list[Step]:
-        gp, base = self.gp, self.closure.base
-        # forward chaining from the base with the strict rules and A's rules, recording for each literal
-        # the first rule that derived it (a well-founded choice); linear in the rules touched
-        why: dict[int, GroundRule] = {}
-        derived = a.derived
-        d_by_body: dict[int, list[GroundRule]] = {}
-        agenda: list[tuple[int, GroundRule]] = []
-        counts: dict[int, int] = {}
-        candidates: list[GroundRule] = [gp.rules[rid] for rid in sorted(a.rules, key=gp.rule_key)]
-        for l in gp.sorted_literals(derived):
-            candidates.extend(gp.rules[rid] for rid in gp.strict_by_head.get(l, ()))
-        for r in candidates:
-            missing = [b for b in r.body if b not in base]
-            if not missing:
-                agenda.append((r.head, r))
-            else:
-                counts[r.id] = len(missing)
-                for b in missing:
-                    d_by_body.setdefault(b, []).append(r)
-        agenda.reverse()
-        while agenda:
-            l, r = agenda.pop()
-            if l in why or l in base or l not in derived:
-                continue
-            why[l] = r
-            for nxt in d_by_body.get(l, ()):
-                counts[nxt.id] -= 1
-                if counts[nxt.id] == 0:
-                    agenda.append((nxt.head, nxt))
-        steps: list[Step] = []
-        emitted: set[int] = set()
-        stack: list[tuple[int, bool]] = [(a.conclusion, False)]
-        while stack:
-            l, post = stack.pop()
-            if l in emitted and not post:
-                continue
-            if l in base:
-                for bl, br in self.closure.derivation(l):
-                    if bl not in emitted:
-                        emitted.add(bl)
-                        steps.append(Step(gp.lit(bl), br, tuple(gp.lit(b) for b in (br.body if br else ()))))
-                continue
-            r = why.get(l)
-            if r is None:
-                continue
-            if post:
-                if l not in emitted:
-                    emitted.add(l)
-                    steps.append(Step(gp.lit(l), r, tuple(gp.lit(b) for b in r.body)))
-                continue
-            stack.append((l, True))
-            for b in reversed(r.body):
-                if b not in emitted:
-                    stack.append((b, False))
-        return steps
 
     def _tree(self, root: Node) -> TreeNode:
         """Public, immutable view of a marked tree (post-order, no recursion).  Subtrees the dialectic
@@ -407,3 +336,77 @@ class Reasoner:
 
 def load(paths: Iterable[str], criterion: str = "specificity", budget: Budget | None = None) -> Reasoner:
     return Reasoner(Program.from_files(list(paths)), criterion, budget)
+
+
+def _view(gp: GroundProgram, closure: Closure, a: Arg) -> tuple[tuple[GroundRule, ...], tuple[Step, ...]]:
+    """An argument's rules, top-down along its derivation, and the derivation's steps."""
+    steps = _derivation(gp, closure, a)
+    seen: set[int] = set()
+    ordered: list[GroundRule] = []
+    # top-down: walk the steps from the conclusion back to the premises
+    for st in reversed(steps):
+        r = st.rule
+        if r is not None and r.kind is RuleKind.DEFEASIBLE and r.id not in seen:
+            seen.add(r.id)
+            ordered.append(r)
+    for rid in sorted(a.rules, key=gp.rule_key):  # safety: every rule of A appears (minimality guarantees it)
+        if rid not in seen:
+            ordered.append(gp.rules[rid])
+    return tuple(ordered), tuple(steps)
+
+def _derivation(gp: GroundProgram, closure: Closure, a: Arg) -> list[Step]:
+    base = closure.base
+    # forward chaining from the base with the strict rules and A's rules, recording for each literal
+    # the first rule that derived it (a well-founded choice); linear in the rules touched
+    why: dict[int, GroundRule] = {}
+    derived = a.derived
+    d_by_body: dict[int, list[GroundRule]] = {}
+    agenda: list[tuple[int, GroundRule]] = []
+    counts: dict[int, int] = {}
+    candidates: list[GroundRule] = [gp.rules[rid] for rid in sorted(a.rules, key=gp.rule_key)]
+    for l in gp.sorted_literals(derived):
+        candidates.extend(gp.rules[rid] for rid in gp.strict_by_head.get(l, ()))
+    for r in candidates:
+        missing = [b for b in r.body if b not in base]
+        if not missing:
+            agenda.append((r.head, r))
+        else:
+            counts[r.id] = len(missing)
+            for b in missing:
+                d_by_body.setdefault(b, []).append(r)
+    agenda.reverse()
+    while agenda:
+        l, r = agenda.pop()
+        if l in why or l in base or l not in derived:
+            continue
+        why[l] = r
+        for nxt in d_by_body.get(l, ()):
+            counts[nxt.id] -= 1
+            if counts[nxt.id] == 0:
+                agenda.append((nxt.head, nxt))
+    steps: list[Step] = []
+    emitted: set[int] = set()
+    stack: list[tuple[int, bool]] = [(a.conclusion, False)]
+    while stack:
+        l, post = stack.pop()
+        if l in emitted and not post:
+            continue
+        if l in base:
+            for bl, br in closure.derivation(l):
+                if bl not in emitted:
+                    emitted.add(bl)
+                    steps.append(Step(gp.lit(bl), br, tuple(gp.lit(b) for b in (br.body if br else ()))))
+            continue
+        r = why.get(l)
+        if r is None:
+            continue
+        if post:
+            if l not in emitted:
+                emitted.add(l)
+                steps.append(Step(gp.lit(l), r, tuple(gp.lit(b) for b in r.body)))
+            continue
+        stack.append((l, True))
+        for b in reversed(r.body):
+            if b not in emitted:
+                stack.append((b, False))
+    return steps
