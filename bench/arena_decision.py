@@ -66,8 +66,8 @@ def report(cases=((16, 0), (32, 0), (64, 0), (8, 1), (16, 1), (32, 1), (64, 1)),
         "One robot's whole decision (every choose(X) query; at level 1 also the level-0 decisions of the "
         "three robots it models), 4 robots, synthetic perception (seed 1; bench/arena_decision.py). "
         f"Tree-node budget {budget:,} per query; *over budget* counts the queries that exceeded it "
-        "(recorded as BUDGET by the arena, never answered; docs/semantics.md, *Where the trees stay exponential*, "
-        "shows the trees behind them). Each decision runs in a fresh interpreter.",
+        "(recorded as BUDGET by the arena, never answered; docs/semantics.md, *Alike defeaters, and certificates*, "
+        "shows the trees that exceeded it before certificates). Each decision runs in a fresh interpreter.",
         "",
         "| boxes | level | seconds | over budget | chosen |",
         "|---|---|---|---|---|",

@@ -16,7 +16,9 @@ everything.  Both give the same marks on the nodes they share, and the same root
 classifies counter-arguments into defeaters lazily, one attacker at a time (`_sequence`), so that the
 comparisons behind the attackers it never reaches are not made; below a blocking defeater it examines only
 proper defeaters; before descending below a node it looks one move ahead for a defeater with no acceptable
-reply (`_look`).  Subtrees are shared between lines in the same state (see `tree`).
+reply (`_look`).  Subtrees are shared between lines in the same state (see `tree`).  For answers that keep
+no trees, a node may also be marked U by a certificate — a reply strategy checked in polynomial time
+(`_certificate`) — where its tree would hold one subtree per subset of alike defeaters.
 """
 
 from __future__ import annotations
