@@ -155,7 +155,9 @@ class Measure:
 def measure(name: str, size: int, gen, repeat: int = 1, memory: bool = True) -> Measure:
     text, q, crit = gen
     best = None
+    r = None
     for _ in range(repeat):
+        r = a = None  # the previous repetition's reasoner is freed here, outside the timing
         gc.collect()
         t0 = time.perf_counter()
         p = Program.from_text(text)
@@ -258,4 +260,5 @@ def grounding_report(quick: bool = False) -> list[str]:
         r.query(q)
         t_demand = time.perf_counter() - t
         out.append(f"| {name} | {n} | {len(gp.rules)} | {t_full:.2f} | {t_demand:.2f} | {len(r.gp.rules)} |")
+        del gp, r  # freed here, not inside the next case's timing
     return out + [""]
