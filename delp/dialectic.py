@@ -104,24 +104,26 @@ class Node:
 
 
 class _Lazy:
-    """Counter-arguments grouped by attacker, classified into defeaters on demand (``done``)."""
+    """Counter-arguments grouped by attacker, classified into defeaters on demand (``done``) by
+    ``classify(attacker, subs)``."""
 
-    __slots__ = ("groups", "next", "done", "group_of", "proper")
+    __slots__ = ("groups", "classify", "next", "done", "group_of", "proper")
 
-    def __init__(self, groups: list) -> None:
+    def __init__(self, groups: list, classify) -> None:
         self.groups = groups
+        self.classify = classify
         self.next = 0
         self.done: list[Defeat] = []
         self.group_of: list[int] = []  # for each defeater in ``done``, the index of its group
         self.proper: list[int] = []  # the positions in ``done`` of the proper defeaters
 
-    def grow(self, classify) -> bool:
-        """Classify the next attacker group (``classify(attacker, subs)``); False when none is left."""
+    def grow(self) -> bool:
+        """Classify the next attacker group; False when none is left."""
         if self.next >= len(self.groups):
             return False
         attacker, subs = self.groups[self.next]
         self.next += 1
-        d = classify(attacker, subs)
+        d = self.classify(attacker, subs)
         if d is not None:
             if d.kind is DefeatKind.PROPER:
                 self.proper.append(len(self.done))
@@ -174,6 +176,7 @@ class Dialectic:
         self._subtrees: dict[tuple, Node] = {}
         self._ordered: dict[int, tuple[Defeat, ...]] = {}
         self._lazy: dict[int, _Lazy] = {}
+        self._lazy_proper: dict[int, _Lazy] = {}  # `_sequence` with proper_only
         self._attackers: dict[int, int] = {}
         self._supers: dict[int, list] = {}
         self._proper_count: dict[int, int] = {}
@@ -249,8 +252,9 @@ class Dialectic:
     # --- trees ----------------------------------------------------------------------------------
     def tree(self, root: Arg, full: bool = False, certify: bool = False) -> Node:
         """The dialectical tree of ``root``, marked; pruned unless ``full``.  With ``certify`` (pruned trees
-        only) a node may be marked U by a certificate instead of by its subtree (`_certificate`): the marks
-        are the same, but such a node has no children to show — for answers that keep no trees.
+        only) a node may be marked U by a certificate instead of by its subtree (`_certificate`), and below
+        a blocking defeater only the proper defeaters are classified: the marks are the same, but such
+        trees are not fit to show — for answers that keep no trees.
 
         The subtree below a node depends on the line above it only through the line's *state*: the rule
         sets of the arguments on the supporting side and of those on the interfering side (these decide
@@ -323,7 +327,7 @@ class Dialectic:
                     Node(d.attacker, d, shared.children, shared.mark, shared.refused, shared.pruned, shared.defeats, shared.examined, shared.certified)
                 )
                 continue
-            cseq = self._sequence(d.attacker, full)
+            cseq = self._sequence(d.attacker, full, certify and d.kind is DefeatKind.BLOCKING)
             child = Node(d.attacker, d, defeats=_done(cseq))
             node.children.append(child)
             stack.append([child, line + [d.attacker], kinds + [d.kind], nsupp, ninterf, cseq, 0, ckey, False])
@@ -523,8 +527,8 @@ class Dialectic:
     def _leaf(self, d: Defeat, line: list[Arg], kinds: list, supp: frozenset[int], interf: frozenset[int], key) -> Node | None:
         """The node of defeater ``d`` in the line ``line`` (which ends with it) if no defeater of it may
         extend that line — an undefeated leaf, as the search would build it; None if one may."""
-        seq = self._sequence(d.attacker, False)
         after_blocking = d.kind is DefeatKind.BLOCKING
+        seq = self._sequence(d.attacker, False, after_blocking and key[0] == "certify")
         refused: list[tuple[int, Defeat, Rejection]] = []
         cursor = 0
         while True:
@@ -540,13 +544,21 @@ class Dialectic:
             cursor = at + 1
 
     # --- the order of exploration -----------------------------------------------------------------
-    def _sequence(self, target: Arg, full: bool):
+    def _sequence(self, target: Arg, full: bool, proper_only: bool = False):
         """The defeaters of ``target`` as the tree search meets them.  A full tree takes them all, in
         `ordered_defeaters` order.  The pruned search classifies counter-arguments one attacker at a time,
         as it needs them (`_Lazy`): a node settled by its first undefeated defeater costs no comparison
-        with the attackers after it."""
+        with the attackers after it.  ``proper_only``: the proper defeaters alone, in the same order —
+        all that may follow a blocking defeater (Def. 4.7) — found without the reverse comparisons that
+        tell blocking defeaters from non-defeaters.  Their positions are not those of the whole sequence,
+        so they serve only trees that are not shown (`tree` with ``certify``)."""
         if full:
             return self.ordered_defeaters(target)
+        if proper_only:
+            got = self._lazy_proper.get(target.id)
+            if got is None:
+                got = self._lazy_proper[target.id] = _Lazy(self._sequence(target, False).groups, self._classify_proper)
+            return got
         got = self._lazy.get(target.id)
         if got is None:
             groups: dict[int, tuple[Arg, list[Arg]]] = {}
@@ -557,7 +569,7 @@ class Dialectic:
                 else:
                     g[1].append(sub)
             order = sorted(groups.values(), key=lambda g: self._n_attackers(g[0]))  # stable: ties canonical
-            got = self._lazy[target.id] = _Lazy(order)
+            got = self._lazy[target.id] = _Lazy(order, self._classify)
         return got
 
     def _n_attackers(self, a: Arg) -> int:
@@ -576,12 +588,12 @@ class Dialectic:
                 proper = seq.proper
                 i = bisect_left(proper, cursor)
                 while i >= len(proper):
-                    if not seq.grow(self._classify):
+                    if not seq.grow():
                         return max(cursor, len(done)), None
                 at = proper[i]
                 return at, done[at]
             while cursor >= len(done):
-                if not seq.grow(self._classify):
+                if not seq.grow():
                     return cursor, None
             return cursor, done[cursor]
         n = len(seq)
@@ -603,6 +615,14 @@ class Dialectic:
             if blocking is None and not better(sub, attacker):
                 blocking = sub
         return Defeat(attacker, DefeatKind.BLOCKING, blocking) if blocking is not None else None
+
+    def _classify_proper(self, attacker: Arg, subs: list[Arg]) -> Defeat | None:
+        """``attacker`` as a proper defeater (at its first sub-argument it beats), or None."""
+        better = self.criterion.better
+        for sub in subs:
+            if better(attacker, sub):
+                return Defeat(attacker, DefeatKind.PROPER, sub)
+        return None
 
     def _containing(self, a: Arg) -> set[int]:
         """The rule sets (`Arg.rule_set`) of the arguments built so far of which ``a`` is a sub-argument

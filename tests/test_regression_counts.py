@@ -20,23 +20,26 @@ EXPECT = re.compile(r"^%\s*expect:\s*(?P<query>.+?)\s*=>")
 # program: (arguments built, tree nodes visited over all header queries, specificity comparisons,
 #           candidate argument sets examined).  The pruned search's one-move look-ahead (delp/dialectic.py,
 #           `_look`) trades comparisons for tree nodes: before it, (37, 27, 34, 45), (87, 96, 87, 109),
-#           (87, 96, 87, 109), (85, 100, 101, 132) and (99, 96, 111, 109).
+#           (87, 96, 87, 109), (85, 100, 101, 132) and (99, 96, 111, 109).  Below a blocking defeater the
+#           plain queries look for proper defeaters only (`_sequence` with proper_only): before that the
+#           comparisons were 34, 144, 144, 157 and 129.
 BOUNDS = {
-    "example1.delp": (37, 23, 34, 45),
-    "example2.delp": (87, 80, 144, 109),
-    "example3_khep1.delp": (87, 80, 144, 109),
-    "example3_khep1_modelling.delp": (85, 92, 157, 132),
-    "example3_khep2.delp": (99, 72, 129, 109),
+    "example1.delp": (37, 23, 33, 45),
+    "example2.delp": (87, 80, 124, 109),
+    "example3_khep1.delp": (87, 80, 124, 109),
+    "example3_khep1_modelling.delp": (85, 92, 148, 132),
+    "example3_khep2.delp": (99, 72, 116, 109),
 }
 # (ground rules the queries demanded, arguments, tree nodes, comparisons) for every choose(boxN) query of
 # a 16-box arena decision: before lazy classification of counter-arguments it took 2,932 comparisons;
-# before the look-ahead (3_106, 460, 678, 728)
-ARENA_BOUND = (3_106, 460, 524, 1_398)
+# before the look-ahead (3_106, 460, 678, 728); before proper-only sequences below blocking defeaters 1,398
+# comparisons
+ARENA_BOUND = (3_106, 460, 524, 1_211)
 # the same for the 16-box decision with modelling (level 1): before the look-ahead the depth-first search
 # visited 164,884 tree nodes (with 2,135 comparisons); before line states were keyed by rule sets (so that
 # ⟨A, pref(X, Y)⟩ and ⟨A, choose(X)⟩, one argument's rules through strict rule (98), share the subtrees
-# below them) 1,016 nodes
-ARENA_LEVEL1_BOUND = (3_257, 520, 750, 3_176)
+# below them) 1,016 nodes; 3,176 comparisons before proper-only sequences
+ARENA_LEVEL1_BOUND = (3_257, 520, 750, 3_132)
 
 
 @pytest.mark.parametrize("name", sorted(BOUNDS))
