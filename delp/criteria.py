@@ -37,6 +37,7 @@ class Criterion(Protocol):
 
 class GeneralizedSpecificity:
     name = "specificity"
+    prune_trivial = True  # leave out strict rules that give trivial activations only (`activation_sets`)
 
     def __init__(self, gp: GroundProgram, meter: Meter) -> None:
         self.gp = gp
@@ -100,8 +101,17 @@ class GeneralizedSpecificity:
             r = gp.rules[rid]
             d_for.setdefault(r.head, []).append((r.body, None))
 
+        # A strict rule for the conclusion whose premises A's rules cannot reach builds only sets from which
+        # Π_G alone derives the conclusion: trivial activations, dropped below in any case.  Leaving such
+        # rules out changes no minimal non-trivial set (a superset of a trivial set is trivial, so no
+        # non-trivial set lies above one), and saves their products: rule (98) has one per box.
+        target = a.conclusion
+        top = self._strict_rules(target)
+        if self.prune_trivial:
+            top = [rb for rb in top if any(b in affected for b in rb[0])]
+
         def rules_for(l: int):
-            base = self._strict_rules(l)
+            base = top if l == target else self._strict_rules(l)
             extra = d_for.get(l)
             return base + extra if extra else base
 

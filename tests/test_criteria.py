@@ -97,3 +97,32 @@ def test_activation_shortcuts_agree_with_the_closure():
     finally:
         C.GeneralizedSpecificity._activates_now = orig
     assert mismatches == []
+
+
+def test_leaving_out_trivial_strict_rules_changes_no_activation_set():
+    # activation_sets leaves out the strict rules for the conclusion whose premises the argument's rules
+    # cannot reach (their sets derive the conclusion from Π_G alone).  On a 16-box arena decision with
+    # modelling — rule (98) gives choose(X) one such rule per box — every argument's minimal non-trivial
+    # activation sets are the same with and without them.
+    from pathlib import Path
+
+    from delp import Program, Reasoner
+
+    path = Path(__file__).parent / "data" / "arena16_level1.delp"
+    r = Reasoner(Program.from_files([path]), grounding="demand")
+    for i in range(1, 17):
+        r.query(f"choose(box{i})")
+    pruned, plain = r.criterion, type(r.criterion)(r.gp, r.meter)
+    plain.prune_trivial = False
+    args = r.args.all
+    assert len(args) > 400
+    for a in args:
+        got, want = pruned.activation_sets(a), plain.activation_sets(a)
+        assert sorted(map(sorted, got)) == sorted(map(sorted, want)), a
+    # and the pruning does apply there: some conclusions have strict rules left out
+    fewer = 0
+    for a in args:
+        rules = plain._strict_rules(a.conclusion)
+        affected = plain._affected(a)
+        fewer += any(not any(b in affected for b in body) for body, _ in rules)
+    assert fewer > 0
