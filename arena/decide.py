@@ -210,16 +210,20 @@ class DelpEngine:
 
         from delp import BudgetExceeded
 
-        try:
-            reasoner = Reasoner(prog, criterion=self.criterion, budget=self.budget)
-        except ContradictoryStrictPart as e:
-            raise InconsistentProgram(str(e)) from None
+        from delp import no_cyclic_gc
+
         out: dict[str, str] = {}
-        for q in queries:
+        with no_cyclic_gc():  # one decision's queries in one batch: no collection between them
             try:
-                out[q] = reasoner.query(q).status.value
-            except BudgetExceeded:
-                out[q] = "BUDGET"
+                reasoner = Reasoner(prog, criterion=self.criterion, budget=self.budget)
+            except ContradictoryStrictPart as e:
+                raise InconsistentProgram(str(e)) from None
+            for q in queries:
+                try:
+                    out[q] = reasoner.query(q).status.value
+                except BudgetExceeded:
+                    out[q] = "BUDGET"
+            del reasoner  # freed here, by reference counting
         return out, str(prog)
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import random
+import statistics
 import subprocess
 import sys
 import time
@@ -59,7 +60,8 @@ def _in_fresh_process(n: int, level: int, budget: int) -> tuple[float, int, str 
     return s, over, chosen
 
 
-def report(cases=((16, 0), (32, 0), (64, 0), (8, 1), (16, 1), (32, 1), (64, 1)), budget: int = 2_000_000) -> list[str]:
+def report(cases=((16, 0), (32, 0), (64, 0), (8, 1), (16, 1), (32, 1), (64, 1)), budget: int = 2_000_000,
+           repeat: int = 3) -> list[str]:
     out = [
         "## The arena's decision for one robot",
         "",
@@ -67,14 +69,18 @@ def report(cases=((16, 0), (32, 0), (64, 0), (8, 1), (16, 1), (32, 1), (64, 1)),
         "three robots it models), 4 robots, synthetic perception (seed 1; bench/arena_decision.py). "
         f"Tree-node budget {budget:,} per query; *over budget* counts the queries that exceeded it "
         "(recorded as BUDGET by the arena, never answered; docs/semantics.md, *Alike defeaters, and certificates*, "
-        "shows the trees that exceeded it before certificates). Each decision runs in a fresh interpreter.",
+        "shows the trees that exceeded it before certificates). Each decision runs in a fresh interpreter, "
+        f"{repeat} times: *seconds* is the median.",
         "",
         "| boxes | level | seconds | over budget | chosen |",
         "|---|---|---|---|---|",
     ]
     times: dict[int, list[tuple[int, float]]] = {}
     for n, lv in cases:
-        s, over, chosen = _in_fresh_process(n, lv, budget)
+        runs = [_in_fresh_process(n, lv, budget) for _ in range(repeat)]
+        assert len({(o, c) for _, o, c in runs}) == 1, runs  # the decision itself is deterministic
+        _, over, chosen = runs[0]
+        s = statistics.median(t for t, _, _ in runs)
         out.append(f"| {n} | {lv} | {s:.2f} | {over} | {chosen} |")
         if not over:
             times.setdefault(lv, []).append((n, s))

@@ -4,7 +4,7 @@ The public API is small and typed; the engine never prints.  See docs/api.md.
 """
 
 from .answers import Answer, Argument, NonDefeat, Status, Step, TreeNode
-from .budget import Budget
+from .budget import Budget, no_cyclic_gc
 from .dialectic import DefeatKind, Mark, Rejection
 from .errors import (
     BudgetExceeded,
@@ -38,6 +38,7 @@ __all__ = [
     "Literal",
     "Mark",
     "NonDefeat",
+    "no_cyclic_gc",
     "Position",
     "Priority",
     "Program",

@@ -71,7 +71,11 @@ def no_cyclic_gc() -> Iterator[None]:
 
     The engine allocates millions of small acyclic objects (tuples, frozensets, dicts) that reference
     counting frees; the cyclic collector, triggered by allocation counts, would scan them over and over —
-    about 40% of a large grounding.  It is switched back on (if it was on) when the call ends."""
+    about 40% of a large grounding.  It is switched back on (if it was on) when the call ends.
+
+    Public: wrap a batch of queries in it (``with delp.no_cyclic_gc(): ...``) to keep the collector off
+    between them too — otherwise it runs after each query over everything the reasoner holds.  The engine
+    leaves no cyclic garbage (a dropped `Reasoner` is freed by reference counting)."""
     was = gc.isenabled()
     gc.disable()
     try:

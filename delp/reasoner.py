@@ -219,7 +219,8 @@ class Reasoner:
     def query_instances(
         self, query: str | Literal, full: bool = False, explain: bool = False, trees: bool | None = None
     ) -> list[Answer]:
-        return [self.query(l, full=full, explain=explain, trees=trees) for l in self.instances(query)]
+        with no_cyclic_gc():  # no collection between the instances' queries
+            return [self.query(l, full=full, explain=explain, trees=trees) for l in self.instances(query)]
 
     def arguments(self, query: str | Literal) -> tuple[Argument, ...]:
         lit = self.parse(query)
