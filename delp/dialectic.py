@@ -446,7 +446,7 @@ class Dialectic:
         children is U).  A certificate is a sufficient condition, found greedily (the first reply that
         fits); when there is none the search goes on as usual.  It settles in |𝒮| classifications
         what the tree would explore in one subtree per subset of ℐ — the arena's alike blocking
-        defeaters (docs/semantics.md, *Where the trees stay exponential*)."""
+        defeaters (docs/semantics.md, *Alike defeaters, and certificates*)."""
         meter = self.meter
         ours_rules = set(ours)
         members = [top]
