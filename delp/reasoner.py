@@ -366,7 +366,7 @@ def _derivation(gp: GroundProgram, closure: Closure, a: Arg) -> list[Step]:
     counts: dict[int, int] = {}
     candidates: list[GroundRule] = [gp.rules[rid] for rid in sorted(a.rules, key=gp.rule_key)]
     for l in gp.sorted_literals(derived):
-        candidates.extend(gp.rules[rid] for rid in gp.strict_by_head.get(l, ()))
+        candidates.extend(gp.rules[rid] for rid in sorted(gp.strict_by_head.get(l, ()), key=gp.rule_key))
     for r in candidates:
         missing = [b for b in r.body if b not in base]
         if not missing:

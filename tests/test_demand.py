@@ -152,3 +152,15 @@ def test_growth_keeps_earlier_answers():
     r.query("choose(box2)")
     assert len(r.gp.rules) > n
     assert canonical(r.query("choose(box1)", explain=True)) == first
+
+
+def test_argument_rules_are_listed_in_the_same_order_in_both_groundings():
+    # Found by the property test above: an argument's rules are listed top-down along its derivation, and
+    # the derivation took the strict rules for a literal in the order they were grounded — which differs
+    # between demand-driven and whole grounding — so ~s(a, c) -< q(a, a) and ~r(c) -< true swapped places.
+    text = (
+        "p(a) -< ~s(X, Z), r(Y).\nq(X, X) -< q(Z, Y), diff(X, Y).\nq(X, X) <- ~s(a, Z), ~s(a, X).\n"
+        "r(a) -< ~r(Z), q(Z, Z).\ns(Z, Y) -< true.\n~q(b, c).\n~r(Z) -< true.\n~r(b).\n~s(Y, X) -< q(Z, Y).\n"
+        "~s(a, a) <- s(X, Z)."
+    )
+    assert answers(text, "demand", ["p(a)"]) == answers(text, "full", ["p(a)"])
