@@ -220,7 +220,7 @@ class DelpEngine:
                 raise InconsistentProgram(str(e)) from None
             for q in queries:
                 try:
-                    out[q] = reasoner.query(q).status.value
+                    out[q] = reasoner.status(q).value
                 except BudgetExceeded:
                     out[q] = "BUDGET"
             del reasoner  # freed here, by reference counting

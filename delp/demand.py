@@ -216,6 +216,11 @@ class DemandGrounder:
         self._round = 0
 
     # --- public -----------------------------------------------------------------------------------
+    @property
+    def calls(self) -> set[Call]:
+        """Every call made so far (live): ``(key, pattern)``, the pattern None where open."""
+        return self._calls
+
     def demand(self, literals: Iterable[Literal]) -> bool:
         """Make the program complete for ``literals`` (ground); True if it grew."""
         with no_cyclic_gc():

@@ -25,6 +25,7 @@ from .errors import BudgetExceeded, ContradictoryStrictPart, QueryError
 from .demand import DemandGrounder
 from .grounding import GroundProgram, GroundRule, ground
 from .program import Program
+from .symmetry import Symmetry
 from .syntax import BUILTIN_PREDICATES, parse_query
 from .terms import Const, Literal, RuleKind
 
@@ -101,6 +102,10 @@ class Reasoner:
         self.dialectic = Dialectic(self.args, self.conflicts, self.criterion, self.closure, self.meter)
         self.ground_seconds = 0.0  # time spent in demand-driven grounding (statistics)
         self._public: dict[int, Argument] = {}
+        self._statuses: dict[Literal, Status] = {}  # every status known: searched, or read off by symmetry
+        self._searched: dict[tuple, list[Literal]] = {}  # (predicate, arity, negated) -> queries searched
+        self._symmetry: Symmetry | None = None
+        self.symmetric_answers = 0  # `status` calls answered through a symmetry (statistics)
         self.universe = tuple(sorted(self.gp.universe, key=natural_key))
 
     def _demand(self, lit: Literal) -> None:
@@ -148,6 +153,51 @@ class Reasoner:
         without them a query costs only the search itself.
         """
         lit = self.parse(query)
+        early = self._outside(lit, full)
+        if early is not None:
+            return early
+        self.meter.start_query()
+        try:
+            with no_cyclic_gc():
+                return self._answer(lit, full, explain, explain if trees is None else trees)
+        finally:
+            self.meter.stop_query()
+
+    def status(self, query: str | Literal) -> Status:
+        """The status of a ground query, alone: the same as ``query(query).status``, without the
+        arguments and trees of an `Answer`.
+
+        It may be read off without a search: from the complement's status (Def. 5.3), or from an earlier
+        query of this reasoner that a symmetry of the program maps onto this one — a renaming of
+        constants under which the facts the reasoning has looked at are mapped onto facts
+        (`delp.symmetry`; docs/semantics.md, *Symmetry*).  `symmetric_answers` counts those."""
+        lit = self.parse(query)
+        early = self._outside(lit, False)
+        if early is not None:
+            return early.status
+        got = self._statuses.get(lit)
+        if got is not None:
+            return got
+        comp = self._statuses.get(lit.complement())
+        if comp is not None:
+            return self._flip(comp)
+        if self._symmetry is None:
+            self._symmetry = Symmetry(self.program, self._grounder.calls if self._grounder is not None else None)
+        for target, flip in ((lit, False), (lit.complement(), True)):
+            src = self._symmetry.source(self._searched.get((target.predicate, target.arity, target.negated), ()), target)
+            if src is not None:
+                self.symmetric_answers += 1
+                got = self._statuses[lit] = self._flip(self._statuses[src]) if flip else self._statuses[src]
+                return got
+        return self.query(lit, trees=False).status
+
+    @staticmethod
+    def _flip(s: Status) -> Status:
+        return Status.NO if s is Status.YES else Status.YES if s is Status.NO else s
+
+    def _outside(self, lit: Literal, full: bool) -> Answer | None:
+        """The answer to a query that needs no argument (unknown language, a built-in); raises on a
+        query with variables."""
         if not lit.is_ground:
             names = ", ".join(str(v) for v in lit.variables())
             raise QueryError(
@@ -159,17 +209,13 @@ class Reasoner:
             a, b = lit.args
             true = (a != b) != lit.negated
             return Answer(lit, Status.YES if true else Status.NO, (), (), None, (), full, builtin=True)
-        self.meter.start_query()
-        try:
-            with no_cyclic_gc():
-                return self._answer(lit, full, explain, explain if trees is None else trees)
-        finally:
-            self.meter.stop_query()
+        return None
 
     def _answer(self, lit: Literal, full: bool, explain: bool, keep_trees: bool) -> Answer:
         self._demand(lit)
         lid = self.gp.index.get(lit)
         if lid is None:
+            self._searched_as(lit, Status.UNDECIDED)
             return Answer(lit, Status.UNDECIDED, (), (), None, (), full)
         pro = self.args.arguments(lid)
         con = self.args.arguments(self.gp.comp[lid])
@@ -188,6 +234,7 @@ class Reasoner:
                         break
             if status is not Status.UNDECIDED and not explain:
                 break
+        self._searched_as(lit, status)
         return Answer(
             lit,
             status,
@@ -197,6 +244,13 @@ class Reasoner:
             tuple(trees),
             full,
         )
+
+    def _searched_as(self, lit: Literal, status: Status) -> None:
+        """Record the status of a query answered by search (after its cone was demanded): a source for
+        `status`."""
+        if lit not in self._statuses:
+            self._statuses[lit] = status
+            self._searched.setdefault((lit.predicate, lit.arity, lit.negated), []).append(lit)
 
     def instances(self, query: str | Literal) -> list[Literal]:
         """The ground instances of a query over the program's constants, in the documented order.

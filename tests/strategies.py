@@ -53,3 +53,41 @@ def unary_programs(draw, max_constants=5):
     lines.append("c -< q0(1).")  # c is always in the language
     queries = ["c", "~c"] + [f"{p}({i})" for p in preds[:2] for i in range(1, n + 1)]
     return " ".join(lines), queries
+
+
+@st.composite
+def renamable_programs(draw, max_constants=5):
+    """Programs over symbol constants k1..kn in which several constants share a *profile* (the same unary
+    facts), so that renamings of constants often map the facts onto themselves (delp.symmetry): unary
+    predicates u0..u2, a binary t, a binary fact predicate r and an unrelated z (facts drawn per constant,
+    read only by w(X) -< z(X)), rules over X and Y with diff, some naming k1 (which no symmetry may move).  Returns (text, queries): every ground
+    instance of u0, ~u1, t, w and c, in a drawn order."""
+    n = draw(st.integers(2, max_constants))
+    ks = [f"k{i}" for i in range(1, n + 1)]
+    profiles = draw(st.lists(st.sets(st.sampled_from(["u0", "u1", "u2", "~u2"]), max_size=3), min_size=1, max_size=3))
+    lines = []
+    for k in ks:
+        facts = profiles[draw(st.integers(0, len(profiles) - 1))]
+        lines += [f"{f}({k})." for f in sorted(facts) if not (f == "u2" and "~u2" in facts)]
+        if draw(st.integers(0, 2)) == 0:
+            lines.append(f"z({k}).")
+    for _ in range(draw(st.integers(0, 2))):
+        lines.append(f"r({draw(st.sampled_from(ks))}, {draw(st.sampled_from(ks))}).")
+    unary = ["u0(X)", "u1(X)", "u2(X)", "~u0(X)", "~u1(X)", "~u2(X)"]
+    for _ in range(draw(st.integers(2, 7))):
+        head = draw(st.sampled_from(["c", "~c", "t(X, Y)", "~t(X, Y)", "t(X, Y)"] + unary))
+        body = draw(st.lists(st.sampled_from(unary[:3] + ["u0(Y)", "u1(Y)", "t(X, Y)", "r(X, Y)", "t(X, k1)"]), min_size=1,
+                             max_size=3, unique=True))
+        if "Y" in head and not any("Y" in b for b in body):
+            body.append("u2(Y)")
+        if "X" in head and not any("X" in b for b in body):
+            body.append("u0(X)")
+        if draw(st.booleans()) and any("Y" in b for b in body):
+            body.append("diff(X, Y)")
+        arrow = draw(st.sampled_from(["-<", "-<", "-<", "<-"]))
+        lines.append(f"{head} {arrow} {', '.join(body)}.")
+    lines.append("w(X) -< z(X).")
+    lines.append("c -< u0(k1).")  # c is always in the language
+    queries = ["c"] + [f"{p}({k})" for p in ("u0", "~u1", "w") for k in ks]
+    queries += [f"t({a}, {b})" for a in ks for b in ks]
+    return " ".join(lines), draw(st.permutations(queries))

@@ -1,0 +1,161 @@
+"""delp.symmetry and Reasoner.status: a query answered once answers the queries a symmetry maps it to.
+
+The law (module docstring of delp.symmetry): a renaming σ of symbol constants that fixes the constants of
+the rules and maps the facts the reasoning looked at onto facts maps the cone of q onto that of σ(q), hence
+status(σ(q)) = status(q).  The tests check the mapping proposed from two queries, the condition on the
+facts (which must fail where a looked-at fact tells the constants apart), and, for random programs with
+shared profiles, that every status read off by symmetry is the status a search gives.
+"""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import HealthCheck, assume, given, settings
+
+import delp.symmetry as symmetry
+from delp import Budget, BudgetExceeded, ContradictoryStrictPart, Program, Reasoner, Status, parse_query
+from delp.symmetry import Symmetry
+from strategies import renamable_programs
+
+
+def lit(text: str):
+    return parse_query(text)[0]
+
+
+# --- the mapping proposed from two queries -------------------------------------------------------
+def test_the_mapping_swaps_the_constants_in_which_two_queries_differ():
+    s = Symmetry(Program.from_text("p(a, b). p(b, a). q(X) -< p(X, Y)."), calls=None)
+    assert s.mapping(lit("t(a, c)"), lit("t(b, c)")) == {"a": "b", "b": "a"}
+    assert s.mapping(lit("t(a, b)"), lit("t(b, a)")) == {"a": "b", "b": "a"}
+    assert s.mapping(lit("t(a, c)"), lit("t(b, d)")) == {"a": "b", "b": "a", "c": "d", "d": "c"}
+
+
+def test_no_mapping_where_it_would_not_be_a_swap_or_would_move_what_must_stay():
+    s = Symmetry(Program.from_text("p(a). q(X) -< p(X), r(X, store). n(1). n(2)."), calls=None)
+    assert s.mapping(lit("t(a, a)"), lit("t(b, c)")) is None  # a cannot go to b and to c
+    assert s.mapping(lit("t(a, b)"), lit("t(b, b)")) is None  # b is moved and fixed at once
+    assert s.mapping(lit("t(a, store)"), lit("t(store, a)")) is None  # store is written in a rule
+    assert s.mapping(lit("t(1)"), lit("t(2)")) is None  # integers are ordered by <: never moved
+    assert s.mapping(lit("t(a)"), lit("~t(b)")) is None
+    assert s.mapping(lit("t(a)"), lit("u(b)")) is None
+    assert s.mapping(lit("t(a)"), lit("t(a)")) is None  # nothing to read off
+
+
+# --- the condition on the facts ---------------------------------------------------------------------
+def test_whole_grounding_needs_every_fact_mapped_onto_a_fact():
+    p = Program.from_text("a(k1). a(k2). b(k2). p(X) -< a(X).")
+    s = Symmetry(p, calls=None)
+    assert not s.preserves({"k1": "k2", "k2": "k1"})  # b(k2) becomes b(k1), not a fact
+    s = Symmetry(Program.from_text("a(k1). a(k2). b(k1). b(k2). p(X) -< a(X)."), calls=None)
+    assert s.preserves({"k1": "k2", "k2": "k1"})
+
+
+def test_only_facts_matched_by_a_call_need_an_image():
+    p = Program.from_text("a(k1). a(k2). b(k2). p(X) -< a(X).")
+    key_b = ("b", 1, False)
+    assert Symmetry(p, calls=set()).preserves({"k1": "k2", "k2": "k1"})
+    # b(k2) itself looked at, or its image b(k1) (a call with k1, or an open one): σ must fail
+    for call in ((key_b, ("k2",)), (key_b, ("k1",)), (key_b, (None,))):
+        assert not Symmetry(p, calls={call}).preserves({"k1": "k2", "k2": "k1"})
+
+
+# --- Reasoner.status ---------------------------------------------------------------------------------
+def test_a_fact_the_reasoning_reads_tells_the_constants_apart():
+    # p(k1): only p -< a(k1); ~p(k1) would need b(k1).  p(k2): ~p(k2) -< a(k2), b(k2) is more specific,
+    # so p(k2) is NO.  Swapping k1 and k2 maps a(k1) to a(k2) but b(k2) to b(k1), which answering p(k1)
+    # looked for: no symmetry, and the status is searched.
+    r = Reasoner(Program.from_text("a(k1). a(k2). b(k2). p(X) -< a(X). ~p(X) -< a(X), b(X)."), grounding="demand")
+    assert r.status("p(k1)") is Status.YES
+    assert r.status("p(k2)") is Status.NO
+    assert r.symmetric_answers == 0
+
+
+def test_a_fact_the_reasoning_never_reads_does_not():
+    # z(k1) tells k1 from k2, but no rule that p's cone reaches reads z: with demand-driven grounding p(k2)
+    # is read off p(k1) (both YES: p -< a(X), nothing against it); ground whole, z(k1) is in the program
+    # and no symmetry is found, with the same answer.
+    text = "a(k1). a(k2). z(k1). p(X) -< a(X). w(X) -< z(X)."
+    r = Reasoner(Program.from_text(text), grounding="demand")
+    assert [r.status(q) for q in ("p(k1)", "p(k2)")] == [Status.YES, Status.YES]
+    assert r.symmetric_answers == 1
+    r = Reasoner(Program.from_text(text), grounding="full")
+    assert [r.status(q) for q in ("p(k1)", "p(k2)")] == [Status.YES, Status.YES]
+    assert r.symmetric_answers == 0
+
+
+def test_the_complement_status_and_its_symmetric_images():
+    # ~p(k1) is NO because p(k1) is warranted (Def. 5.3); ~p(k2) is then read off p(k1) by symmetry
+    r = Reasoner(Program.from_text("a(k1). a(k2). p(X) -< a(X)."), grounding="demand")
+    assert r.status("p(k1)") is Status.YES
+    assert r.status("~p(k1)") is Status.NO
+    assert r.status("~p(k2)") is Status.NO and r.symmetric_answers == 1
+    assert r.query("~p(k2)").status is Status.NO  # the search agrees
+
+
+def test_the_paper_robot_reads_boxes_alike_in_size_and_distance_off_each_other():
+    # The arena's rules with four boxes.  box1/box2 and box3/box4 agree on everything khep1's reasoning
+    # looks at (size; near or far from the store and from khep1), while near/far from khep2 differ, which
+    # no rule reached from choose(X) reads (khep2 is not self).  So choose(box2) is read off choose(box1)
+    # and choose(box4) off choose(box3), and the statuses are those of the searches.
+    facts = """robot(khep1). robot(khep2). self(khep1).
+    box(box1). box(box2). box(box3). box(box4). small(box1). small(box2). big(box3). big(box4).
+    near(box1, store). near(box2, store). far(box3, store). far(box4, store).
+    far(box1, khep1). far(box2, khep1). near(box3, khep1). near(box4, khep1).
+    near(box1, khep2). far(box2, khep2). far(box3, khep2). near(box4, khep2)."""
+    program = Program.from_files(["programs/paper/rules.delp"]) + Program.from_text(facts)
+    queries = [f"choose(box{i})" for i in range(1, 5)]
+    r = Reasoner(program, grounding="demand")
+    got = [r.status(q) for q in queries]
+    assert r.symmetric_answers == 2
+    fresh = Reasoner(program, grounding="demand")
+    assert got == [fresh.query(q).status for q in queries]
+
+
+def test_status_outside_the_language_and_built_ins():
+    r = Reasoner(Program.from_text("a(k1). p(X) -< a(X)."))
+    assert r.status("p(k9)") is Status.UNKNOWN
+    assert r.status("diff(k1, k1)") is Status.NO
+    with pytest.raises(Exception, match="variables"):
+        r.status("p(X)")
+
+
+# --- the law, on random programs -----------------------------------------------------------------
+def _statuses(text: str, queries, grounding: str):
+    budget = Budget(max_tree_nodes=20_000, max_arguments=5_000)
+    try:
+        searched = Reasoner(Program.from_text(text), budget=budget, grounding=grounding)
+        want = [searched.query(q).status for q in queries]
+        r = Reasoner(Program.from_text(text), budget=budget, grounding=grounding)
+        got = [r.status(q) for q in queries]
+    except (ContradictoryStrictPart, BudgetExceeded):
+        assume(False)
+    return got, want, r.symmetric_answers
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(renamable_programs())
+def test_statuses_read_off_by_symmetry_are_the_searched_ones(case):
+    text, queries = case
+    for grounding in ("demand", "full"):
+        got, want, _ = _statuses(text, queries, grounding)
+        assert got == want, (grounding, text)
+
+
+def test_the_random_programs_do_exercise_symmetry():
+    # the property above would hold vacuously if no status were ever read off by symmetry: on a fixed
+    # sample of the strategy, a good share of the queries is
+    from hypothesis import find
+
+    text, queries = find(renamable_programs(), lambda c: _statuses(c[0], c[1], "demand")[2] >= 5)
+    assert _statuses(text, queries, "demand")[2] >= 5
+
+
+def test_without_the_check_on_the_facts_the_property_finds_wrong_statuses(monkeypatch):
+    # the property's power: accept every renaming, and the strategy yields a program whose statuses read
+    # off by "symmetry" differ from the searched ones (as in the first test of Reasoner.status above)
+    from hypothesis import find
+
+    monkeypatch.setattr(symmetry.Symmetry, "preserves", lambda self, sigma: True)
+    text, queries = find(renamable_programs(), lambda c: (lambda g, w, _: g != w)(*_statuses(c[0], c[1], "demand")))
+    got, want, _ = _statuses(text, queries, "demand")
+    assert got != want
