@@ -105,13 +105,16 @@ class Node:
 
 class _Lazy:
     """Counter-arguments grouped by attacker, classified into defeaters on demand (``done``) by
-    ``classify(attacker, subs)``."""
+    ``classify(better, attacker, subs)`` (`_classify` or `_classify_proper`) with the criterion's
+    ``better``.  It holds no reference to the `Dialectic` that keeps it (a cycle would leave every dropped
+    `Reasoner` to the cyclic collector)."""
 
-    __slots__ = ("groups", "classify", "next", "done", "group_of", "proper")
+    __slots__ = ("groups", "classify", "better", "next", "done", "group_of", "proper")
 
-    def __init__(self, groups: list, classify) -> None:
+    def __init__(self, groups: list, classify, better) -> None:
         self.groups = groups
         self.classify = classify
+        self.better = better
         self.next = 0
         self.done: list[Defeat] = []
         self.group_of: list[int] = []  # for each defeater in ``done``, the index of its group
@@ -123,13 +126,33 @@ class _Lazy:
             return False
         attacker, subs = self.groups[self.next]
         self.next += 1
-        d = self.classify(attacker, subs)
+        d = self.classify(self.better, attacker, subs)
         if d is not None:
             if d.kind is DefeatKind.PROPER:
                 self.proper.append(len(self.done))
             self.done.append(d)
             self.group_of.append(self.next - 1)
         return True
+
+
+def _classify(better, attacker: Arg, subs: list[Arg]) -> Defeat | None:
+    """As `Dialectic.defeaters` does for one attacker: proper at its first sub-argument it beats, else
+    blocking at the first one it is incomparable with, else no defeater."""
+    blocking = None
+    for sub in subs:
+        if better(attacker, sub):
+            return Defeat(attacker, DefeatKind.PROPER, sub)
+        if blocking is None and not better(sub, attacker):
+            blocking = sub
+    return Defeat(attacker, DefeatKind.BLOCKING, blocking) if blocking is not None else None
+
+
+def _classify_proper(better, attacker: Arg, subs: list[Arg]) -> Defeat | None:
+    """``attacker`` as a proper defeater (at its first sub-argument it beats), or None."""
+    for sub in subs:
+        if better(attacker, sub):
+            return Defeat(attacker, DefeatKind.PROPER, sub)
+    return None
 
 
 def _done(seq):
@@ -557,7 +580,7 @@ class Dialectic:
         if proper_only:
             got = self._lazy_proper.get(target.id)
             if got is None:
-                got = self._lazy_proper[target.id] = _Lazy(self._sequence(target, False).groups, self._classify_proper)
+                got = self._lazy_proper[target.id] = _Lazy(self._sequence(target, False).groups, _classify_proper, self.criterion.better)
             return got
         got = self._lazy.get(target.id)
         if got is None:
@@ -569,7 +592,7 @@ class Dialectic:
                 else:
                     g[1].append(sub)
             order = sorted(groups.values(), key=lambda g: self._n_attackers(g[0]))  # stable: ties canonical
-            got = self._lazy[target.id] = _Lazy(order, self._classify)
+            got = self._lazy[target.id] = _Lazy(order, _classify, self.criterion.better)
         return got
 
     def _n_attackers(self, a: Arg) -> int:
@@ -603,26 +626,6 @@ class Dialectic:
                 return cursor, d
             cursor += 1
         return cursor, None
-
-    def _classify(self, attacker: Arg, subs: list[Arg]) -> Defeat | None:
-        """As `defeaters` does for one attacker: proper at its first sub-argument it beats, else blocking at
-        the first one it is incomparable with, else no defeater."""
-        better = self.criterion.better
-        blocking = None
-        for sub in subs:
-            if better(attacker, sub):
-                return Defeat(attacker, DefeatKind.PROPER, sub)
-            if blocking is None and not better(sub, attacker):
-                blocking = sub
-        return Defeat(attacker, DefeatKind.BLOCKING, blocking) if blocking is not None else None
-
-    def _classify_proper(self, attacker: Arg, subs: list[Arg]) -> Defeat | None:
-        """``attacker`` as a proper defeater (at its first sub-argument it beats), or None."""
-        better = self.criterion.better
-        for sub in subs:
-            if better(attacker, sub):
-                return Defeat(attacker, DefeatKind.PROPER, sub)
-        return None
 
     def _containing(self, a: Arg) -> set[int]:
         """The rule sets (`Arg.rule_set`) of the arguments built so far of which ``a`` is a sub-argument

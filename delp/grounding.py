@@ -303,7 +303,10 @@ def _join(store: _Store, plan: _Plan, delta_pos: int, delta: dict[Key, set], old
             if nb is not None:
                 yield from rec(i + 1, nb)
 
-    yield from rec(0, {})
+    try:
+        yield from rec(0, {})
+    finally:
+        del rec  # the closure refers to itself: clear the cell, so the store is freed by reference counting
 
 
 def _complete(plan: _Plan, binding: dict, universe: tuple[Const, ...]) -> Iterator[dict]:
@@ -329,7 +332,10 @@ def _complete(plan: _Plan, binding: dict, universe: tuple[Const, ...]) -> Iterat
             nb[v] = c
             yield from rec(k + 1, nb)
 
-    yield from rec(0, binding)
+    try:
+        yield from rec(0, binding)
+    finally:
+        del rec  # as in `_join`
 
 
 def ground(program: Program, max_rules: int = 2_000_000, strict_only: bool = False) -> GroundProgram:

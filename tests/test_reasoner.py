@@ -53,3 +53,31 @@ def test_same_input_same_output():
 def test_unknown_criterion():
     with pytest.raises(QueryError, match="unknown comparison criterion"):
         Reasoner(Program.from_text("p."), "nope")
+
+
+@pytest.mark.parametrize("grounding", ["demand", "full", "auto"])
+def test_a_dropped_reasoner_is_freed_by_reference_counting(grounding):
+    # The engine leaves no cyclic garbage (delp.no_cyclic_gc's docstring relies on it): after a Reasoner
+    # has answered plain, explained and status-only queries and is dropped, the cyclic collector finds
+    # nothing to free.  A cycle through the reasoner (a memo holding a bound method, a recursive closure)
+    # would leave all of it — ground program, arguments, trees — to the collector.
+    import gc
+
+    from delp import Program, Reasoner
+
+    program = Program.from_files([str(PROGRAMS / "paper" / "example2.delp")])
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        gc.collect()
+        r = Reasoner(program, grounding=grounding)
+        for q in ("choose(box1)", "choose(box2)", "~choose(box3)"):
+            r.query(q)
+            r.query(q, explain=True, full=True)
+            r.status(q)
+        r.stats()
+        del r
+        assert gc.collect() == 0
+    finally:
+        if was:
+            gc.enable()
