@@ -25,7 +25,7 @@ from .errors import BudgetExceeded, ContradictoryStrictPart, QueryError
 from .demand import DemandGrounder
 from .grounding import GroundProgram, GroundRule, ground
 from .program import Program
-from .symmetry import Symmetry
+from .symmetry import Symmetry, Twins
 from .syntax import BUILTIN_PREDICATES, parse_query
 from .terms import Const, Literal, RuleKind
 
@@ -46,6 +46,8 @@ AUTO_FULL_LIMIT = 4_000  # ground rule instances up to which "auto" grounds the 
 class Reasoner:
     """Answers DeLP queries about one program.  Grounds each part once; memoizes arguments, defeaters,
     comparisons."""
+
+    use_twins = True  # plain queries skip the roots a symmetry maps from defeated ones (`delp.symmetry.Twins`)
 
     def __init__(
         self,
@@ -106,6 +108,7 @@ class Reasoner:
         self._searched: dict[tuple, list[Literal]] = {}  # (predicate, arity, negated) -> queries searched
         self._symmetry: Symmetry | None = None
         self.symmetric_answers = 0  # `status` calls answered through a symmetry (statistics)
+        self.twin_roots = 0  # roots of plain queries marked defeated through a symmetry (statistics)
         self.universe = tuple(sorted(self.gp.universe, key=natural_key))
 
     def _demand(self, lit: Literal) -> None:
@@ -181,15 +184,20 @@ class Reasoner:
         comp = self._statuses.get(lit.complement())
         if comp is not None:
             return self._flip(comp)
-        if self._symmetry is None:
-            self._symmetry = Symmetry(self.program, self._grounder.calls if self._grounder is not None else None)
         for target, flip in ((lit, False), (lit.complement(), True)):
-            src = self._symmetry.source(self._searched.get((target.predicate, target.arity, target.negated), ()), target)
+            src = self.symmetry.source(self._searched.get((target.predicate, target.arity, target.negated), ()), target)
             if src is not None:
                 self.symmetric_answers += 1
                 got = self._statuses[lit] = self._flip(self._statuses[src]) if flip else self._statuses[src]
                 return got
         return self.query(lit, trees=False).status
+
+    @property
+    def symmetry(self) -> Symmetry:
+        """The program's symmetries, checked against what the reasoning has looked at (`delp.symmetry`)."""
+        if self._symmetry is None:
+            self._symmetry = Symmetry(self.program, self._grounder.calls if self._grounder is not None else None)
+        return self._symmetry
 
     @staticmethod
     def _flip(s: Status) -> Status:
@@ -222,11 +230,19 @@ class Reasoner:
         trees: list[TreeNode] = []
         status = Status.UNDECIDED
         warranting: Argument | None = None
+        # a plain search skips roots that a symmetry fixing the query maps from a defeated root (their
+        # trees are the images of its tree: delp.symmetry, *Within one query*)
+        twins = Twins(self.symmetry, self.gp, lit) if not keep_trees and self.use_twins else None
         for side, args in ((Status.YES, pro), (Status.NO, con)):
             for a in args:
+                if twins is not None and twins.defeated_twin(a):
+                    self.twin_roots += 1
+                    continue
                 node = self.dialectic.tree(a, full=full, certify=not keep_trees)
                 if keep_trees:
                     trees.append(self._tree(node))
+                if twins is not None and node.mark is Mark.DEFEATED:
+                    twins.add(a)
                 if node.mark is Mark.UNDEFEATED and warranting is None and status is Status.UNDECIDED:
                     status = side
                     warranting = self.public(a)

@@ -22,9 +22,15 @@ that σ moves, *if f or σ(f) is matched by a call made so far, σ(f) is a fact*
 σ(c), σ(g) is matched by c; each direction of the equality then follows.  Checking it touches only the facts
 that mention a moved constant: a few per box in the arena.
 
+**Within one query.**  If σ fixes the constants of q and satisfies the condition once q's cone is
+built, σ maps that cone onto itself: an automorphism of everything q's answer depends on.  It maps each
+argument A for q (or for its complement) onto an argument σ(A) for the same literal, and A's marked tree
+onto σ(A)'s, so both roots have the same mark.  `Twins` uses this in a plain query: a root that is the
+σ-image of a root already marked defeated is defeated too, and its tree is not searched.
+
 `Symmetry.mapping` proposes σ from two queries (the involution that swaps their differing constants) and
-`Symmetry.preserves` checks it.  `delp.Reasoner.status` uses them; docs/semantics.md, *Symmetry*, has the
-argument at length.
+`Symmetry.preserves` checks it.  `delp.Reasoner.status` and the plain search of `delp.Reasoner.query`
+use them; docs/semantics.md, *Symmetry*, has the argument at length.
 """
 
 from __future__ import annotations
@@ -32,7 +38,8 @@ from __future__ import annotations
 from itertools import product
 from typing import Iterable
 
-from .grounding import Key, _key
+from .arguments import Arg
+from .grounding import GroundProgram, Key, _key
 from .program import Program
 from .terms import Const, Literal, RuleKind
 
@@ -129,3 +136,105 @@ class Symmetry:
             if sigma is not None and self.preserves(sigma):
                 return src
         return None
+
+
+class Twins:
+    """The roots of one plain query already marked defeated, and the test that a new root is the image of
+    one of them under a checked symmetry that fixes the query (module docstring, *Within one query*).
+
+    A candidate σ swaps the one constant of an earlier root that the new root lacks with the one the new
+    root has instead (roots with the same program rules, in the same number); it must fix the query's
+    constants, pass `Symmetry.preserves`, and map the earlier root's ground rules exactly onto the new
+    root's.  Only valid while the ground program does not grow (within one query, after its demand)."""
+
+    def __init__(self, symmetry: Symmetry, gp: GroundProgram, query: Literal) -> None:
+        self.symmetry = symmetry
+        self.gp = gp
+        self.fixed = frozenset(a.value for a in query.args)
+        self.defeated: dict[tuple, list[tuple[Arg, frozenset]]] = {}  # shape -> [(root, its constants)]
+        self._checked: dict[tuple, bool] = {}  # (c1, c2) -> does σ = (c1 c2) pass the checks?
+        self._consts: dict[int, frozenset] = {}
+
+    def _shape(self, a: Arg) -> tuple:
+        rules = self.gp.rules
+        return (a.conclusion, tuple(sorted(rules[r].source_index for r in a.rules)))
+
+    def _constants(self, lid: int) -> frozenset:
+        got = self._consts.get(lid)
+        if got is None:
+            got = self._consts[lid] = frozenset(t.value for t in self.gp.lit(lid).args)
+        return got
+
+    def _argument_constants(self, a: Arg) -> frozenset:
+        rules = self.gp.rules
+        out: set = set()
+        for r in a.rules:
+            g = rules[r]
+            out |= self._constants(g.head)
+            for b in g.body:
+                out |= self._constants(b)
+        return frozenset(out)
+
+    def add(self, a: Arg) -> None:
+        """Record a root marked defeated."""
+        self.defeated.setdefault(self._shape(a), []).append((a, self._argument_constants(a)))
+
+    def defeated_twin(self, a: Arg) -> bool:
+        """Is ``a`` the image of a recorded defeated root under a checked symmetry fixing the query?"""
+        group = self.defeated.get(self._shape(a))
+        if not group:
+            return False
+        mine = self._argument_constants(a)
+        for b, theirs in group:
+            gone, new = theirs - mine, mine - theirs
+            if len(gone) != 1 or len(new) != 1:
+                continue
+            (c1,), (c2,) = gone, new
+            if not self._swap_ok(c1, c2):
+                continue
+            if self._maps(b, a, {c1: c2, c2: c1}):
+                return True
+        return False
+
+    def _swap_ok(self, c1, c2) -> bool:
+        key = (c1, c2) if str(c1) <= str(c2) else (c2, c1)
+        got = self._checked.get(key)
+        if got is None:
+            sym = self.symmetry
+            got = (
+                type(c1) is str and type(c2) is str
+                and c1 not in self.fixed and c2 not in self.fixed
+                and c1 not in sym.fixed and c2 not in sym.fixed
+                and sym.preserves({c1: c2, c2: c1})
+            )
+            self._checked[key] = got
+        return got
+
+    def _maps(self, b: Arg, a: Arg, sigma: dict) -> bool:
+        """Does σ map b's ground rules exactly onto a's?"""
+        gp = self.gp
+        rules, index = gp.rules, gp.index
+
+        def image(lid: int) -> int | None:
+            lit = gp.lit(lid)
+            return index.get(Literal(lit.predicate, tuple(Const(sigma.get(t.value, t.value)) if t.value in sigma else t
+                                                            for t in lit.args), lit.negated))
+
+        want = set()
+        for r in a.rules:
+            g = rules[r]
+            want.add((g.source_index, g.head, frozenset(g.body)))
+        for r in b.rules:
+            g = rules[r]
+            h = image(g.head)
+            if h is None:
+                return False
+            body = []
+            for x in g.body:
+                y = image(x)
+                if y is None:
+                    return False
+                body.append(y)
+            if (g.source_index, h, frozenset(body)) not in want:
+                return False
+        return True

@@ -111,6 +111,32 @@ def test_the_paper_robot_reads_boxes_alike_in_size_and_distance_off_each_other()
     assert got == [fresh.query(q).status for q in queries]
 
 
+def test_roots_that_a_symmetry_maps_from_a_defeated_root_are_defeated():
+    # The roots for c are A_i = {c -< p(ki); p(ki) -< a(ki)}, i = 1..4.  Each has one defeater,
+    # ~p(ki) -< a(ki), b(ki), proper at the sub-argument for p(ki) (more specific), which nothing defeats
+    # (the only counter-argument, p(ki) -< a(ki), is less specific): every A_i is D, and with no argument
+    # for ~c, c is UNDECIDED.  Swapping ki and kj fixes c and maps the facts onto facts, so after A_1 is
+    # marked D the other three roots are read off it; the answer is the one the full trees give.
+    facts = " ".join(f"a(k{i}). b(k{i})." for i in range(1, 5))
+    program = Program.from_text(facts + " c -< p(X). p(X) -< a(X). ~p(X) -< a(X), b(X).")
+    r = Reasoner(program, grounding="demand")
+    assert r.query("c").status is Status.UNDECIDED
+    assert r.twin_roots == 3
+    assert r.query("c", explain=True).status is Status.UNDECIDED
+    assert r.twin_roots == 3  # explain searches every tree
+
+
+def test_a_root_is_not_read_off_a_root_that_a_fact_tells_apart():
+    # As above with b(k1) only: A_1 = {c -< p(k1); p(k1) -< a(k1)} is defeated by ~p(k1) -< a(k1), b(k1),
+    # but A_2 has no defeater (there is no b(k2)), so A_2 is undefeated and c is YES.  Swapping k1 and k2
+    # maps A_1's rules onto A_2's, but b(k1), which the search looked at, onto b(k2), no fact: A_2's tree
+    # is searched.
+    program = Program.from_text("a(k1). a(k2). b(k1). c -< p(X). p(X) -< a(X). ~p(X) -< a(X), b(X).")
+    r = Reasoner(program, grounding="demand")
+    assert r.query("c").status is Status.YES
+    assert r.twin_roots == 0
+
+
 def test_status_outside_the_language_and_built_ins():
     r = Reasoner(Program.from_text("a(k1). p(X) -< a(X)."))
     assert r.status("p(k9)") is Status.UNKNOWN
@@ -124,12 +150,12 @@ def _statuses(text: str, queries, grounding: str):
     budget = Budget(max_tree_nodes=20_000, max_arguments=5_000)
     try:
         searched = Reasoner(Program.from_text(text), budget=budget, grounding=grounding)
-        want = [searched.query(q).status for q in queries]
+        want = [searched.query(q, explain=True).status for q in queries]  # every tree, no shortcut
         r = Reasoner(Program.from_text(text), budget=budget, grounding=grounding)
         got = [r.status(q) for q in queries]
     except (ContradictoryStrictPart, BudgetExceeded):
         assume(False)
-    return got, want, r.symmetric_answers
+    return got, want, r.symmetric_answers + r.twin_roots
 
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
@@ -156,6 +182,22 @@ def test_without_the_check_on_the_facts_the_property_finds_wrong_statuses(monkey
     from hypothesis import find
 
     monkeypatch.setattr(symmetry.Symmetry, "preserves", lambda self, sigma: True)
+    monkeypatch.setattr(Reasoner, "use_twins", False)  # the check under test here is the one of `status`
     text, queries = find(renamable_programs(), lambda c: (lambda g, w, _: g != w)(*_statuses(c[0], c[1], "demand")))
     got, want, _ = _statuses(text, queries, "demand")
     assert got != want
+
+
+def test_a_root_is_a_twin_only_of_the_root_whose_rules_the_swap_maps_onto_its_own():
+    # Roots c -< t(x, y), t(x, y) -< r(x, y) for the r facts below; swapping k1 and k3 maps the facts onto
+    # facts.  It maps the root through t(k1, k2) onto the one through t(k3, k2) — a twin — but not onto
+    # the one through t(k2, k3), although that one too differs from it by k1 -> k3 alone.
+    program = Program.from_text("r(k1, k2). r(k2, k3). r(k3, k2). r(k2, k1). c -< t(X, Y). t(X, Y) -< r(X, Y).")
+    r = Reasoner(program, grounding="demand")
+    r.query("c")
+    roots = {str(r.public(a).rules[-1].display.head): a for a in r.args.arguments(r.gp.index[lit("c")])}
+    twins = symmetry.Twins(r.symmetry, r.gp, lit("c"))
+    twins.add(roots["t(k1, k2)"])
+    assert twins.defeated_twin(roots["t(k3, k2)"])
+    assert not twins.defeated_twin(roots["t(k2, k3)"])
+    assert not twins.defeated_twin(roots["t(k2, k1)"])  # the same constants: no swap is proposed
