@@ -19,6 +19,7 @@ from .arguments import Arg, ArgumentBase
 from .budget import Budget, Meter, no_cyclic_gc
 from .closure import Closure
 from .conflict import Conflicts
+from .consistency import contradictory
 from .criteria import CRITERIA, GeneralizedSpecificity, RulePriority, transitive_priorities
 from .dialectic import Dialectic, Mark, Node
 from .errors import BudgetExceeded, ContradictoryStrictPart, QueryError
@@ -88,8 +89,11 @@ class Reasoner:
             self.closure = Closure(self.gp)
             self._check_pi(self.closure)
         else:
-            # Π must be non-contradictory as a whole, whatever the queries reach
-            self._check_pi(Closure(ground(program, self.budget.max_ground_rules, strict_only=True)))
+            # Π must be non-contradictory as a whole, whatever the queries reach; checked without a ground
+            # program (delp.consistency), which is built only to explain a contradiction
+            if contradictory(program, self.budget.max_ground_rules):
+                self._check_pi(Closure(ground(program, self.budget.max_ground_rules, strict_only=True)))
+                raise AssertionError("delp.consistency found a contradiction that the ground program lacks")
             self.gp = GroundProgram()
             self._grounder = DemandGrounder(program, self.gp, self.budget.max_ground_rules)
             self.closure = Closure(self.gp)
