@@ -139,8 +139,23 @@ class Decision:
         }
 
 
-class InconsistentProgram(Exception):
-    """The engine rejected a program because its strict part is contradictory (``delp.ContradictoryStrictPart``)."""
+class InconsistentProgram(ArenaError):
+    """The engine rejected a program because its strict part is contradictory (``delp.ContradictoryStrictPart``,
+    the ``cause``).  Its explanation is worked out only if the message is read: the decider catches this
+    error to drop a modelled box, and a user sees it only when no box is left to drop."""
+
+    def __init__(self, cause: Exception) -> None:
+        self.cause = cause
+        self.field = None
+        self.source = None
+        Exception.__init__(self)
+
+    @property
+    def message(self) -> str:
+        return str(self.cause)
+
+    def __str__(self) -> str:
+        return self.message
 
 
 class Engine(Protocol):
@@ -217,7 +232,7 @@ class DelpEngine:
             try:
                 reasoner = Reasoner(prog, criterion=self.criterion, budget=self.budget)
             except ContradictoryStrictPart as e:
-                raise InconsistentProgram(str(e)) from None
+                raise InconsistentProgram(e) from None
             for q in queries:
                 try:
                     out[q] = reasoner.status(q).value

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Callable
+
 from .terms import Position
 
 
@@ -57,7 +59,21 @@ class ProgramError(DelpError):
 
 
 class ContradictoryStrictPart(DelpError):
-    """Π (facts and strict rules) derives a complementary pair: the program is not a DeLP program."""
+    """Π (facts and strict rules) derives a complementary pair: the program is not a DeLP program.
+
+    ``str()`` explains it: both literals and their strict derivations.  The explanation may be given as a
+    function, worked out on first use (a caller that only catches the error, as the arena does when it
+    drops a modelled box, never pays for it)."""
+
+    def __init__(self, explanation: "str | Callable[[], str]") -> None:
+        self._explanation = explanation
+        super().__init__()
+
+    def __str__(self) -> str:
+        e = self._explanation
+        if not isinstance(e, str):
+            e = self._explanation = e()
+        return e
 
 
 class QueryError(DelpError):

@@ -92,8 +92,7 @@ class Reasoner:
             # Π must be non-contradictory as a whole, whatever the queries reach; checked without a ground
             # program (delp.consistency), which is built only to explain a contradiction
             if contradictory(program, self.budget.max_ground_rules):
-                self._check_pi(Closure(ground(program, self.budget.max_ground_rules, strict_only=True)))
-                raise AssertionError("delp.consistency found a contradiction that the ground program lacks")
+                raise ContradictoryStrictPart(lambda: self._pi_contradiction(program))
             self.gp = GroundProgram()
             self._grounder = DemandGrounder(program, self.gp, self.budget.max_ground_rules)
             self.closure = Closure(self.gp)
@@ -365,6 +364,14 @@ class Reasoner:
         clash = closure.contradiction()
         if clash is not None:
             raise ContradictoryStrictPart(self._explain_contradiction(closure, *clash))
+
+    def _pi_contradiction(self, program: Program) -> str:
+        """The explanation of a contradiction `delp.consistency` found, from the ground strict part."""
+        closure = Closure(ground(program, self.budget.max_ground_rules, strict_only=True))
+        clash = closure.contradiction()
+        if clash is None:  # pragma: no cover - the two computations of Π's consequences disagree
+            raise AssertionError("delp.consistency found a contradiction that the ground strict part lacks")
+        return self._explain_contradiction(closure, *clash)
 
     def _explain_contradiction(self, closure: Closure, a: int, b: int) -> str:
         gp = closure.gp

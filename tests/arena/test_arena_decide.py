@@ -204,3 +204,15 @@ def test_engine_answers_agree_with_the_reference_programs(paper):
     dec = paper.decide(frame("fig1c"), "khep1", 1)
     for b, s in dec.answers:
         assert ref.query(f"choose({b})").status.value == s
+
+
+def test_engine_a_contradictory_program_is_an_arena_error_that_explains_it(tmp_path):
+    # rules whose strict part contradicts itself on every box: no modelled box to drop, so the decider
+    # passes the engine's refusal on — an ArenaError (the CLI reports it without a traceback) whose
+    # message is the engine's explanation, worked out when read
+    (tmp_path / "rules.delp").write_text("heavy(X) <- box(X). ~heavy(X) <- box(X). choose(X) -< box(X).\n")
+    (tmp_path / "modelling.delp").write_text("")
+    with pytest.raises(InconsistentProgram) as e:
+        Decider.from_rules(tmp_path).decide(frame("fig1a"), "khep1", 0)
+    assert isinstance(e.value, ArenaError)
+    assert "contradictory" in str(e.value) and "~heavy(" in str(e.value)
