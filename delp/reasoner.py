@@ -41,7 +41,7 @@ def natural_key(c: Const) -> tuple:
 
 
 GROUNDINGS = ("auto", "demand", "full")
-AUTO_FULL_LIMIT = 4_000  # ground rule instances up to which "auto" grounds the whole program at once
+AUTO_FULL_LIMIT = 1_000  # ground rule instances up to which "auto" grounds the whole program at once (docs/benchmarks.md)
 
 
 class Reasoner:
