@@ -60,7 +60,7 @@ def _in_fresh_process(n: int, level: int, budget: int) -> tuple[float, int, str 
     return s, over, chosen
 
 
-def report(cases=((16, 0), (32, 0), (64, 0), (8, 1), (16, 1), (32, 1), (64, 1)), budget: int = 2_000_000,
+def report(cases=((16, 0), (32, 0), (64, 0), (128, 0), (8, 1), (16, 1), (32, 1), (64, 1), (128, 1)), budget: int = 2_000_000,
            repeat: int = 3) -> list[str]:
     out = [
         "## The arena's decision for one robot",
