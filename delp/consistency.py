@@ -16,7 +16,7 @@ the same ``max_rules`` budget fails at the same size, loudly.
 
 from __future__ import annotations
 
-from .demand import _bind, _builtins_hold, _Compiled
+from .demand import _bind, _builtins_hold, _Compiled, _extend
 from .errors import BudgetExceeded
 from .grounding import Key, _key, herbrand_universe
 from .program import Program
@@ -187,16 +187,8 @@ def _join(plan: _Compiled, pos: int, seed: list, current: dict[Key, set], lookup
         for args in list(cands):
             if cur is not None and args in cur:
                 continue
-            nb = b[:]
-            ok = True
-            for p, slot, again in binds:
-                if again:
-                    if nb[slot] != args[p]:
-                        ok = False
-                        break
-                else:
-                    nb[slot] = args[p]
-            if not ok or (ready and not _builtins_hold(ready, nb)):
+            nb = _extend(b, args, binds)
+            if nb is None or (ready and not _builtins_hold(ready, nb)):
                 continue
             stack.append((k + 1, nb))
     return False

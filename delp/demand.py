@@ -154,6 +154,19 @@ def _bind(terms: tuple, values: tuple, nvars: int) -> list | None:
     return b
 
 
+def _extend(b: list, args: tuple, binds: tuple) -> list | None:
+    """``b`` extended by matching a literal's arguments ``args``: ``binds`` lists (position, slot, whether
+    this literal already bound the slot); None if a repeated variable gets two values."""
+    nb = b[:]
+    for p, slot, again in binds:
+        if again:
+            if nb[slot] != args[p]:
+                return None
+        else:
+            nb[slot] = args[p]
+    return nb
+
+
 def _builtins_hold(checks: tuple, b: list) -> bool:
     for op, (lc, lx), (rc, rx), _slots in checks:
         if not _eval(op, lx if lc else b[lx], rx if rc else b[rx]):
@@ -423,16 +436,8 @@ class DemandGrounder:
             args = cl[k]
             binds = access[i][2]
             if binds:
-                nb = b[:]
-                ok = True
-                for p, slot, again in binds:
-                    if again:
-                        if nb[slot] != args[p]:
-                            ok = False
-                            break
-                    else:
-                        nb[slot] = args[p]
-                if not ok:
+                nb = _extend(b, args, binds)
+                if nb is None:
                     continue
             else:
                 nb = b

@@ -41,6 +41,7 @@ def natural_key(c: Const) -> tuple:
 
 
 GROUNDINGS = ("auto", "demand", "full")
+TWIN_MIN_ROOTS = 8  # roots on one side from which a plain query looks for twins (fewer: checks cost more)
 AUTO_FULL_LIMIT = 1_000  # ground rule instances up to which "auto" grounds the whole program at once (docs/benchmarks.md)
 
 
@@ -112,6 +113,8 @@ class Reasoner:
         self._symmetry: Symmetry | None = None
         self.symmetric_answers = 0  # `status` calls answered through a symmetry (statistics)
         self.twin_roots = 0  # roots of plain queries marked defeated through a symmetry (statistics)
+        self._twin_memo: dict = {}  # per argument: its shape and constants (`Twins`), shared by queries
+        self._plain: dict[tuple[Literal, bool], Answer] = {}  # answers of plain queries (no trees), memoized
         self.universe = tuple(sorted(self.gp.universe, key=natural_key))
 
     def _demand(self, lit: Literal) -> None:
@@ -162,12 +165,20 @@ class Reasoner:
         early = self._outside(lit, full)
         if early is not None:
             return early
+        keep_trees = explain if trees is None else trees
+        if not explain and not keep_trees:
+            got = self._plain.get((lit, full))
+            if got is not None:
+                return got
         self.meter.start_query()
         try:
             with no_cyclic_gc():
-                return self._answer(lit, full, explain, explain if trees is None else trees)
+                got = self._answer(lit, full, explain, keep_trees)
         finally:
             self.meter.stop_query()
+        if not explain and not keep_trees:
+            self._plain[(lit, full)] = got
+        return got
 
     def status(self, query: str | Literal) -> Status:
         """The status of a ground query, alone: the same as ``query(query).status``, without the
@@ -235,16 +246,19 @@ class Reasoner:
         warranting: Argument | None = None
         # a plain search skips roots that a symmetry fixing the query maps from a defeated root (their
         # trees are the images of its tree: delp.symmetry, *Within one query*)
-        twins = Twins(self.symmetry, self.gp, lit) if not keep_trees and self.use_twins else None
+        twins: Twins | None = None  # made when a root is found defeated and others follow
+        use_twins = not keep_trees and self.use_twins
         for side, args in ((Status.YES, pro), (Status.NO, con)):
-            for a in args:
+            for i, a in enumerate(args):
                 if twins is not None and twins.defeated_twin(a):
                     self.twin_roots += 1
                     continue
                 node = self.dialectic.tree(a, full=full, certify=not keep_trees)
                 if keep_trees:
                     trees.append(self._tree(node))
-                if twins is not None and node.mark is Mark.DEFEATED:
+                if use_twins and node.mark is Mark.DEFEATED and i + 1 < len(args) >= TWIN_MIN_ROOTS:
+                    if twins is None:
+                        twins = Twins(self.symmetry, self.gp, lit, self._twin_memo)
                     twins.add(a)
                 if node.mark is Mark.UNDEFEATED and warranting is None and status is Status.UNDECIDED:
                     status = side

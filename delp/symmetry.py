@@ -147,44 +147,42 @@ class Twins:
     constants, pass `Symmetry.preserves`, and map the earlier root's ground rules exactly onto the new
     root's.  Only valid while the ground program does not grow (within one query, after its demand)."""
 
-    def __init__(self, symmetry: Symmetry, gp: GroundProgram, query: Literal) -> None:
+    def __init__(self, symmetry: Symmetry, gp: GroundProgram, query: Literal, memo: dict | None = None) -> None:
+        """``memo``: a dict kept across queries for the arguments' shapes and constants (they do not
+        change as the ground program grows)."""
         self.symmetry = symmetry
         self.gp = gp
         self.fixed = frozenset(a.value for a in query.args)
         self.defeated: dict[tuple, list[tuple[Arg, frozenset]]] = {}  # shape -> [(root, its constants)]
         self._checked: dict[tuple, bool] = {}  # (c1, c2) -> does σ = (c1 c2) pass the checks?
-        self._consts: dict[int, frozenset] = {}
+        self._memo = {} if memo is None else memo
 
-    def _shape(self, a: Arg) -> tuple:
-        rules = self.gp.rules
-        return (a.conclusion, tuple(sorted(rules[r].source_index for r in a.rules)))
-
-    def _constants(self, lid: int) -> frozenset:
-        got = self._consts.get(lid)
+    def _features(self, a: Arg) -> tuple[tuple, frozenset]:
+        """``a``'s shape (conclusion and the program rules of its ground rules) and its constants."""
+        got = self._memo.get(a.id)
         if got is None:
-            got = self._consts[lid] = frozenset(t.value for t in self.gp.lit(lid).args)
+            rules, lit = self.gp.rules, self.gp.lit
+            consts: set = set()
+            for r in a.rules:
+                g = rules[r]
+                consts.update(t.value for t in lit(g.head).args)
+                for b in g.body:
+                    consts.update(t.value for t in lit(b).args)
+            shape = (a.conclusion, tuple(sorted(rules[r].source_index for r in a.rules)))
+            got = self._memo[a.id] = (shape, frozenset(consts))
         return got
-
-    def _argument_constants(self, a: Arg) -> frozenset:
-        rules = self.gp.rules
-        out: set = set()
-        for r in a.rules:
-            g = rules[r]
-            out |= self._constants(g.head)
-            for b in g.body:
-                out |= self._constants(b)
-        return frozenset(out)
 
     def add(self, a: Arg) -> None:
         """Record a root marked defeated."""
-        self.defeated.setdefault(self._shape(a), []).append((a, self._argument_constants(a)))
+        shape, consts = self._features(a)
+        self.defeated.setdefault(shape, []).append((a, consts))
 
     def defeated_twin(self, a: Arg) -> bool:
         """Is ``a`` the image of a recorded defeated root under a checked symmetry fixing the query?"""
-        group = self.defeated.get(self._shape(a))
+        shape, mine = self._features(a)
+        group = self.defeated.get(shape)
         if not group:
             return False
-        mine = self._argument_constants(a)
         for b, theirs in group:
             gone, new = theirs - mine, mine - theirs
             if len(gone) != 1 or len(new) != 1:

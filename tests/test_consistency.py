@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from delp import BudgetExceeded, Program
 from delp.closure import Closure
@@ -58,28 +59,17 @@ def test_the_budget_fails_loudly():
         contradictory(Program.from_text(facts + " pair(X, Y) <- n(X), n(Y)."), max_rules=100)
 
 
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(clauses())
-def test_agrees_with_grounding_on_propositional_programs(cs):
-    program = Program.from_text(" ".join(cs))
-    want, clash = by_grounding(program)
-    known, got = consequences(program, stop=False)
-    assert (flat(known), got) == (want, clash)
+RANDOM_PROGRAMS = st.one_of(
+    clauses().map(" ".join),  # propositional
+    unary_programs().map(lambda case: case[0]),  # over integer constants
+    renamable_programs().map(lambda case: case[0]),  # two variables, built-ins, symbols
+)
 
 
-@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(unary_programs())
-def test_agrees_with_grounding_on_programs_over_constants(case):
-    program = Program.from_text(case[0])
-    want, clash = by_grounding(program)
-    known, got = consequences(program, stop=False)
-    assert (flat(known), got) == (want, clash)
-
-
-@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(renamable_programs())
-def test_agrees_with_grounding_on_programs_with_two_variables_and_built_ins(case):
-    program = Program.from_text(case[0])
+@settings(max_examples=600, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(RANDOM_PROGRAMS)
+def test_agrees_with_grounding_on_random_programs(text):
+    program = Program.from_text(text)
     want, clash = by_grounding(program)
     known, got = consequences(program, stop=False)
     assert (flat(known), got) == (want, clash)

@@ -12,10 +12,23 @@ from __future__ import annotations
 import pytest
 from hypothesis import HealthCheck, assume, given, settings
 
+import delp.reasoner
 import delp.symmetry as symmetry
 from delp import Budget, BudgetExceeded, ContradictoryStrictPart, Program, Reasoner, Status, parse_query
 from delp.symmetry import Symmetry
 from strategies import renamable_programs
+
+DEFAULT_TWIN_MIN_ROOTS = delp.reasoner.TWIN_MIN_ROOTS
+
+
+def setup_module():
+    # a plain query looks for twins only from TWIN_MIN_ROOTS roots on a side (below, the checks cost more
+    # than they save); these tests' programs are small, so twins are looked for from the first root
+    delp.reasoner.TWIN_MIN_ROOTS = 0
+
+
+def teardown_module():
+    delp.reasoner.TWIN_MIN_ROOTS = DEFAULT_TWIN_MIN_ROOTS
 
 
 def lit(text: str):
@@ -201,3 +214,17 @@ def test_a_root_is_a_twin_only_of_the_root_whose_rules_the_swap_maps_onto_its_ow
     assert twins.defeated_twin(roots["t(k3, k2)"])
     assert not twins.defeated_twin(roots["t(k2, k3)"])
     assert not twins.defeated_twin(roots["t(k2, k1)"])  # the same constants: no swap is proposed
+
+
+def test_with_few_roots_no_twin_is_looked_for():
+    # the default threshold: four roots for c (the first test of twins above) are searched one by one
+    delp.reasoner.TWIN_MIN_ROOTS = DEFAULT_TWIN_MIN_ROOTS
+    try:
+        facts = " ".join(f"a(k{i}). b(k{i})." for i in range(1, 5))
+        r = Reasoner(Program.from_text(facts + " c -< p(X). p(X) -< a(X). ~p(X) -< a(X), b(X)."), grounding="demand")
+        assert r.query("c").status is Status.UNDECIDED and r.twin_roots == 0
+        facts = " ".join(f"a(k{i}). b(k{i})." for i in range(1, 11))  # ten roots: the last nine are twins
+        r = Reasoner(Program.from_text(facts + " c -< p(X). p(X) -< a(X). ~p(X) -< a(X), b(X)."), grounding="demand")
+        assert r.query("c").status is Status.UNDECIDED and r.twin_roots == 9
+    finally:
+        delp.reasoner.TWIN_MIN_ROOTS = 0
