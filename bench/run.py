@@ -175,8 +175,10 @@ def main() -> None:
         import families
 
         lines += families.report(quick=args.quick, repeat=max(1, min(args.repeat, 3)))
-        cases = ((16, 0), (32, 0)) if args.quick else ((16, 0), (32, 0), (64, 0), (8, 1), (16, 1), (32, 1), (64, 1))
-        lines += arena_decision.report(cases, repeat=max(1, min(args.repeat, 3)))
+        if args.quick:
+            lines += arena_decision.report(((16, 0), (32, 0)), repeat=max(1, min(args.repeat, 3)))
+        else:
+            lines += arena_decision.report(repeat=max(1, min(args.repeat, 3)))  # its default cases
     Path(args.out).write_text("\n".join(lines) + "\n", encoding="utf-8")
     print("\n".join(lines))
 
