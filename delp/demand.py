@@ -8,11 +8,17 @@ that, after ``demand(q)``, the set R of *demanded* ground literals is closed und
 1. **rules, backwards** — for l in R, every ground instance of a rule with head l whose body has a
    defeasible derivation (lies in F) is in the program, and its body literals are in R;
 2. **complements** — for l in R, its complement is in R;
-3. **strict rules, forwards** — for l in R ∩ F, every ground instance of a strict rule with l in its body
-   and the rest of its body in F is in the program, and its head and other body literals are in R.
+3. **strict rules, forwards** — for l in R ∩ F that Π does not derive, every ground instance of a strict
+   rule with l in its body and the rest of its body in F is in the program, and its head and other body
+   literals are in R.
 
 (1) gives every argument for a literal of R and every minimal activation set (specificity); (2) and (3)
-give every literal that disagrees with a literal of R, and every strict consequence of an argument.  So
+give every literal that disagrees with a literal of R, and every strict consequence of an argument.  (3)
+leaves out the literals Π derives (its strict consequences, `delp.consistency`, computed when loading): such
+a literal disagrees with no literal that has an argument (Π ∪ {l, h} is Π ∪ {h}), no minimal argument has
+a rule for it, and a strict rule that needs it together with an argument's conclusion m is reached from m.
+Without this, one fact such as small(b1) would pull in same_size(X, Y) for every pair of small boxes, and
+rule (97) of the paper ~select_ot(X) for every box — the whole program at the first query.  So
 each computation of the engine about literals of R — arguments, strict closures, disagreement,
 counter-arguments, specificity, concordance — sees exactly the rules the whole ground program would give
 it, and computes the same result; and what it has computed stays true when later queries grow the
@@ -177,8 +183,12 @@ def _builtins_hold(checks: tuple, b: list) -> bool:
 class DemandGrounder:
     """Grows ``gp`` with the relevance cone of each demanded literal (see the module docstring)."""
 
-    def __init__(self, program: Program, gp: GroundProgram, max_rules: int = 2_000_000) -> None:
+    def __init__(self, program: Program, gp: GroundProgram, max_rules: int = 2_000_000,
+                 pi: dict | None = None) -> None:
+        """``pi``: the strict consequences of Π (`delp.consistency.consequences`), key -> argument tuples;
+        forward triggers (closure condition 3) start only from literals outside it (module docstring)."""
         self.gp = gp
+        self._pi = pi or {}
         self.max_rules = max_rules
         self.universe = herbrand_universe(program)
         gp.universe = self.universe
@@ -233,6 +243,17 @@ class DemandGrounder:
     def calls(self) -> set[Call]:
         """Every call made so far (live): ``(key, pattern)``, the pattern None where open."""
         return self._calls
+
+    @property
+    def members(self) -> set[tuple[Key, tuple]]:
+        """F so far (live): ``(key, argument values)`` of every literal derived."""
+        return self._members
+
+    @property
+    def pi(self) -> dict[Key, set[tuple]]:
+        """The part of Π's strict consequences that the evaluation tests (key -> argument tuples): the
+        literals of predicates that some strict rule has in its body."""
+        return {k: v for k, v in self._pi.items() if k in self._strict_by_body}
 
     def demand(self, literals: Iterable[Literal]) -> bool:
         """Make the program complete for ``literals`` (ground); True if it grew."""
@@ -311,6 +332,9 @@ class DemandGrounder:
         for positions in self._index_masks.get(key, ()):
             self._index[(key, positions)].setdefault(tuple([args[p] for p in positions]), []).append(args)
         self._delta.setdefault(key, []).append(args)
+        pi = self._pi.get(key)
+        if pi is not None and args in pi:
+            return  # a strict consequence of Π: nothing to follow forwards (module docstring)
         for plan, pos in self._strict_by_body.get(key, ()):
             seed = _bind(plan.lits[pos], args, plan.nvars)
             if seed is not None:

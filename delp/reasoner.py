@@ -19,7 +19,7 @@ from .arguments import Arg, ArgumentBase
 from .budget import Budget, Meter, no_cyclic_gc
 from .closure import Closure
 from .conflict import Conflicts
-from .consistency import contradictory
+from .consistency import consequences
 from .criteria import CRITERIA, GeneralizedSpecificity, RulePriority, transitive_priorities
 from .dialectic import Dialectic, Mark, Node
 from .errors import BudgetExceeded, ContradictoryStrictPart, QueryError
@@ -92,10 +92,11 @@ class Reasoner:
         else:
             # Π must be non-contradictory as a whole, whatever the queries reach; checked without a ground
             # program (delp.consistency), which is built only to explain a contradiction
-            if contradictory(program, self.budget.max_ground_rules):
+            pi, clash = consequences(program, self.budget.max_ground_rules)
+            if clash:
                 raise ContradictoryStrictPart(lambda: self._pi_contradiction(program))
             self.gp = GroundProgram()
-            self._grounder = DemandGrounder(program, self.gp, self.budget.max_ground_rules)
+            self._grounder = DemandGrounder(program, self.gp, self.budget.max_ground_rules, pi)
             self.closure = Closure(self.gp)
         self.args = ArgumentBase(self.gp, self.closure, self.meter)
         self.conflicts = Conflicts(self.gp, self.closure, self.args)

@@ -22,6 +22,13 @@ that σ moves, *if f or σ(f) is matched by a call made so far, σ(f) is a fact*
 σ(c), σ(g) is matched by c; each direction of the equality then follows.  Checking it touches only the facts
 that mention a moved constant: a few per box in the arena.
 
+**Π's consequences.**  The evaluation follows a literal of F forwards through strict rules only if it is
+not a strict consequence of Π (`delp.demand`), a test that reads Π's consequences rather than a call.  Its
+outcome is σ-invariant all the same: every literal of F matches a call, the call opens every rule for it,
+and the joins call every body literal — so each fact of each strict derivation of a literal of F from Π
+matches a call, σ maps those facts onto facts, and σ maps the derivation onto one of σ(l) (and back, for
+σ(l) in F).  `tests/test_symmetry.py` checks this consequence on random programs.
+
 **Within one query.**  If σ fixes the constants of q and satisfies the condition once q's cone is
 built, σ maps that cone onto itself: an automorphism of everything q's answer depends on.  It maps each
 argument A for q (or for its complement) onto an argument σ(A) for the same literal, and A's marked tree
@@ -57,6 +64,7 @@ class Symmetry:
 
     def __init__(self, program: Program, calls: set | None) -> None:
         self.calls = calls
+        self._failed: set[frozenset] = set()  # renamings found not to preserve: they never will (F grows)
         self.facts: set[Fact] = set()
         self.by_constant: dict[object, list[Fact]] = {}
         fixed: set = set()
@@ -95,7 +103,17 @@ class Symmetry:
         return moved or None
 
     def preserves(self, sigma: dict) -> bool:
-        """Does σ satisfy the condition of the module docstring (so that it maps answers onto answers)?"""
+        """Does σ satisfy the condition of the module docstring (so that it maps answers onto answers)?
+        A renaming that fails stays failed: the calls and F only grow."""
+        ident = frozenset(sigma.items())
+        if ident in self._failed:
+            return False
+        if not self._preserves(sigma):
+            self._failed.add(ident)
+            return False
+        return True
+
+    def _preserves(self, sigma: dict) -> bool:
         seen: set[Fact] = set()
         facts = self.facts
         for c in sigma:

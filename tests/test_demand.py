@@ -164,3 +164,21 @@ def test_argument_rules_are_listed_in_the_same_order_in_both_groundings():
         "~s(a, a) <- s(X, Z)."
     )
     assert answers(text, "demand", ["p(a)"]) == answers(text, "full", ["p(a)"])
+
+
+def test_consequences_of_pi_are_not_followed_forwards():
+    # small(b1) is a fact: following it forwards through same_size(X, Y) <- small(X), small(Y) would put
+    # same_size(b1, Y) for every small Y into the cone, and then the small(Y) with them, and every pair.  A
+    # literal that Π derives cannot disagree with a consistent argument, and what follows from it and an
+    # argument's conclusions is reached from those conclusions; so the cone of p(b1) holds only its own
+    # rules and same_size(b1, b2), which ~p(b1) needs.  p(b1) -< small(b1) and ~p(b1) -< same_size(b1, b2)
+    # are incomparable (neither's activation set {small(b1)} / {same_size(b1, b2)} activates the other),
+    # so p(b1) is UNDECIDED — with whole grounding too (and on random programs: the property tests above).
+    facts = " ".join(f"small(b{i})." for i in range(1, 30))
+    text = facts + " same_size(X, Y) <- small(X), small(Y). p(X) -< small(X). ~p(X) -< same_size(X, b2)."
+    r = Reasoner(Program.from_text(text), grounding="demand")
+    assert str(r.query("p(b1)").status) == "UNDECIDED"
+    heads = {r.gp.lit(g.head).predicate for g in r.gp.rules}
+    n_same = sum(1 for g in r.gp.rules if r.gp.lit(g.head).predicate == "same_size")
+    assert heads == {"p", "same_size"} and n_same == 1  # same_size(b1, b2) only, not 29 x 29 pairs
+    assert str(Reasoner(Program.from_text(text), grounding="full").query("p(b1)").status) == "UNDECIDED"

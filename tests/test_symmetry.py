@@ -228,3 +228,37 @@ def test_with_few_roots_no_twin_is_looked_for():
         assert r.query("c").status is Status.UNDECIDED and r.twin_roots == 9
     finally:
         delp.reasoner.TWIN_MIN_ROOTS = 0
+
+
+def _consequence_tests_agree(r: Reasoner, sigma: dict) -> bool:
+    """For every literal of F that σ moves: is it a strict consequence of Π exactly when its image is?
+    (The test `delp.demand` makes before following a literal forwards.)"""
+    g = r._grounder
+    pi, members = g.pi, g.members
+    for key, args in members:
+        if key not in pi or not any(v in sigma for v in args):
+            continue
+        image = tuple(sigma.get(v, v) for v in args)
+        if (args in pi[key]) != (image in pi[key]):
+            return False
+    return True
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(renamable_programs())
+def test_a_renaming_that_passes_the_check_on_facts_preserves_the_tests_on_consequences(case):
+    # delp.symmetry, "Π's consequences": the check reads only facts that calls matched, yet it implies
+    # that the evaluation's other test — is this literal of F a strict consequence of Π? — has the same
+    # outcome on a literal and on its image.  Checked after every query, for every renaming `status` may use.
+    text, queries = case
+    try:
+        r = Reasoner(Program.from_text(text), budget=Budget(max_tree_nodes=20_000, max_arguments=5_000), grounding="demand")
+        for q in queries:
+            r.status(q)
+            target = lit(q)
+            for src in r._searched.get((target.predicate, target.arity, target.negated), ()):
+                sigma = r.symmetry.mapping(src, target)
+                if sigma is not None and r.symmetry.preserves(sigma):
+                    assert _consequence_tests_agree(r, sigma), (text, src, target)
+    except (ContradictoryStrictPart, BudgetExceeded):
+        assume(False)
