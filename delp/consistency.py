@@ -42,7 +42,7 @@ def consequences(program: Program, max_rules: int = 2_000_000, stop: bool = True
     delta: dict[Key, list[tuple]] = {}
 
     def add(key: Key, args: tuple) -> bool:
-        """Record a derived literal; True if it clashes with its complement."""
+        """Record a derived literal; True if it clashes with its complement and ``stop`` is set."""
         got = known.get(key)
         if got is None:
             got = known[key] = set()
@@ -91,9 +91,7 @@ def consequences(program: Program, max_rules: int = 2_000_000, stop: bool = True
                     "ground rule instances", max_rules, "the program grounds to too many rules; raise --max-ground-rules"
                 )
             if add(plan.head_key, tuple([x if is_c else b[x] for is_c, x in plan.head])):
-                clash[0] = True
-                if stop:
-                    return True
+                return True  # a clash, and ``stop`` (`add` records every clash)
         return False
 
     plans: list[_Compiled] = []
