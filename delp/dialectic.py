@@ -206,7 +206,6 @@ class Dialectic:
         self._concordant_with: dict[tuple[frozenset[int], int], bool] = {}  # (rule sets of a side, argument)
         self._side_closure: dict[frozenset[int], frozenset[int]] = {}  # rule sets of a side -> its closure
         self._cert_fails: dict[int, int] = {}  # argument -> certificates that failed for it
-        self._leaf_replies: dict[int, Arg | None] = {}
 
     # --- defeat ---------------------------------------------------------------------------------
     def defeaters(self, target: Arg) -> tuple[Defeat, ...]:
@@ -482,26 +481,28 @@ class Dialectic:
             s = members[i]
             i += 1
             meter.tick_time()
-            for d in self.defeaters(s):
-                a = d.attacker
+            # below the blocking ``top`` only its proper defeaters may follow (Def. 4.7): those alone are
+            # classified, with one comparison each
+            attackers = self._proper_attackers(s) if s is top and top_blocking else (d.attacker for d in self.defeaters(s))
+            for a in attackers:
                 if a.id in opponents or a.id in refuted:
-                    continue
-                if s is top and top_blocking and d.kind is DefeatKind.BLOCKING:
                     continue
                 if any(a.rules <= x.rules for x in line):
                     continue
-                leaf = self._leaf_reply(a)
-                if leaf is not None:
-                    refuted[a.id] = (a, leaf)
-                    continue
+                # the first proper defeater of ``a`` that refutes it (a leaf) or may answer it (a reply),
+                # found lazily: a certificate needs one, not every defeater of an opponent
                 reply = None
-                for e in self.defeaters(a):
-                    r = e.attacker
-                    if e.kind is DefeatKind.PROPER and r.id not in ids and r.rule_set not in rule_sets:
+                for r in self._proper_attackers(a):
+                    if not self.defeaters(r):
+                        refuted[a.id] = (a, r)
+                        break
+                    if r.id not in ids and r.rule_set not in rule_sets:
                         if not any(r.rules <= x.rules for x in line) and self._answerable(r, line):
                             reply = r
                             break
                 if reply is None:
+                    if a.id in refuted:
+                        continue
                     return False
                 opponents[a.id] = a
                 members.append(reply)
@@ -531,21 +532,22 @@ class Dialectic:
             a = d.attacker
             if any(a.rules <= x.rules for x in line):
                 continue
-            if not any(e.kind is DefeatKind.PROPER for e in self.defeaters(a)):
+            if next(self._proper_attackers(a), None) is None:
                 return False
         return True
 
-    def _leaf_reply(self, a: Arg) -> Arg | None:
-        """The first proper defeater of ``a`` that has no defeater at all, if any (line-independent)."""
-        got = self._leaf_replies.get(a.id, False)
-        if got is False:
-            got = None
-            for e in self.defeaters(a):
-                if e.kind is DefeatKind.PROPER and not self.defeaters(e.attacker):
-                    got = e.attacker
-                    break
-            self._leaf_replies[a.id] = got
-        return got
+    def _proper_attackers(self, a: Arg):
+        """The proper defeaters of ``a`` (their attackers), in the pruned search's order, classified only
+        as far as they are taken (`_sequence` with ``proper_only``: one comparison per attacker)."""
+        seq = self._sequence(a, False, True)
+        done = seq.done
+        i = 0
+        while True:
+            while i >= len(done):
+                if not seq.grow():
+                    return
+            yield done[i].attacker
+            i += 1
 
     def _leaf(self, d: Defeat, line: list[Arg], kinds: list, supp: frozenset[int], interf: frozenset[int], key) -> Node | None:
         """The node of defeater ``d`` in the line ``line`` (which ends with it) if no defeater of it may

@@ -193,3 +193,23 @@ def test_a_certificate_answers_a_blocking_defeater_only_properly():
     d = r.dialectic
     assert not d._certificate(ax, [ax], False, ax.rules)  # a -< x is D: no certificate may say U
     assert d._certificate(ay, [ax, ay], True, ay.rules)  # ~a -< y under a -< x is U: P is refuted by a leaf
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(unary_programs())
+def test_the_lazy_proper_defeaters_are_exactly_the_proper_defeaters(case):
+    # certificates find the replies to an opponent, and the defeaters below a blocking top, through
+    # `_proper_attackers` (one comparison per attacker, in the pruned search's order); as a set it must be
+    # the proper defeaters of the full classification (Defs. 4.1, 4.2), no more and no fewer
+    text, queries = case
+    try:
+        r = Reasoner(Program.from_text(text), budget=Budget(max_arguments=5_000))
+        for q in queries:
+            r.arguments(q)
+    except (ContradictoryStrictPart, BudgetExceeded):
+        assume(False)
+    d = r.dialectic
+    for a in list(r.args.all):
+        proper = [x.attacker.id for x in d.defeaters(a) if x.kind is DefeatKind.PROPER]
+        lazy = [x.id for x in d._proper_attackers(a)]
+        assert sorted(lazy) == sorted(proper) and len(set(lazy)) == len(lazy)
