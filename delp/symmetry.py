@@ -157,60 +157,79 @@ class Symmetry:
 
 
 class Twins:
-    """The roots of one plain query already marked defeated, and the test that a new root is the image of
-    one of them under a checked symmetry that fixes the query (module docstring, *Within one query*).
+    """Arguments of one plain query, and the test that an argument is the image of one of them under a
+    checked symmetry of the query's cone (module docstring, *Within one query*).
 
-    A candidate σ swaps the one constant of an earlier root that the new root lacks with the one the new
-    root has instead (roots with the same program rules, in the same number); it must fix the query's
-    constants, pass `Symmetry.preserves`, and map the earlier root's ground rules exactly onto the new
-    root's.  Only valid while the ground program does not grow (within one query, after its demand)."""
+    A candidate σ swaps the one constant of an earlier argument that the new one lacks with the one the
+    new one has instead (arguments with the same conclusion and program rules); it must fix the query's
+    constants, pass `Symmetry.preserves`, and map the earlier argument's ground rules exactly onto the new
+    one's.  Only valid while the ground program does not grow (within one query, after its demand).
+
+    A *group* (`record`, `image_of`) is a dict indexed by shape and by the constants less one, so that
+    the earlier arguments that differ from a new one in exactly one constant are found by lookups."""
 
     def __init__(self, symmetry: Symmetry, gp: GroundProgram, query: Literal, memo: dict | None = None) -> None:
-        """``memo``: a dict kept across queries for the arguments' shapes and constants (they do not
-        change as the ground program grows)."""
+        """``memo``: a dict kept across queries for the arguments' shapes, constants and ground rules
+        (they do not change as the ground program grows)."""
         self.symmetry = symmetry
         self.gp = gp
         self.fixed = frozenset(a.value for a in query.args)
-        self.defeated: dict[tuple, list[tuple[Arg, frozenset]]] = {}  # shape -> [(root, its constants)]
+        self.defeated: dict = {}  # the roots marked defeated (a group)
         self._checked: dict[tuple, bool] = {}  # (c1, c2) -> does σ = (c1 c2) pass the checks?
         self._memo = {} if memo is None else memo
 
-    def _features(self, a: Arg) -> tuple[tuple, frozenset]:
-        """``a``'s shape (conclusion and the program rules of its ground rules) and its constants."""
+    def _features(self, a: Arg) -> tuple[tuple, frozenset, frozenset]:
+        """``a``'s shape (conclusion predicate and the program rules of its ground rules), its constants,
+        and its ground rules as (program rule, head, body) over raw constant values, with its conclusion
+        as (None, conclusion, None)."""
         got = self._memo.get(a.id)
         if got is None:
             rules, lit = self.gp.rules, self.gp.lit
             consts: set = set()
+            raw = []
+
+            def value(lid: int) -> tuple:
+                l = lit(lid)
+                vs = tuple([t.value for t in l.args])
+                consts.update(vs)
+                return (l.predicate, l.negated, vs)
+
             for r in a.rules:
                 g = rules[r]
-                consts.update(t.value for t in lit(g.head).args)
-                for b in g.body:
-                    consts.update(t.value for t in lit(b).args)
-            shape = (a.conclusion, tuple(sorted(rules[r].source_index for r in a.rules)))
-            got = self._memo[a.id] = (shape, frozenset(consts))
+                raw.append((g.source_index, value(g.head), frozenset(value(b) for b in g.body)))
+            c = value(a.conclusion)
+            shape = (c[0], c[1], tuple(sorted(rules[r].source_index for r in a.rules)))
+            raw.append((None, c, None))  # the conclusion, as a pseudo-rule
+            got = self._memo[a.id] = (shape, frozenset(consts), frozenset(raw))
         return got
 
     def add(self, a: Arg) -> None:
         """Record a root marked defeated."""
-        shape, consts = self._features(a)
-        self.defeated.setdefault(shape, []).append((a, consts))
+        self.record(a, self.defeated)
 
     def defeated_twin(self, a: Arg) -> bool:
         """Is ``a`` the image of a recorded defeated root under a checked symmetry fixing the query?"""
-        shape, mine = self._features(a)
-        group = self.defeated.get(shape)
+        return self.image_of(a, self.defeated) is not None
+
+    def record(self, a: Arg, group: dict) -> None:
+        """Add ``a`` to ``group``, a set for `image_of`."""
+        shape, consts, _ = self._features(a)
+        for c in consts:
+            group.setdefault((shape, consts - {c}), []).append((a, c))
+
+    def image_of(self, a: Arg, group: dict) -> Arg | None:
+        """The first member of ``group`` (see `record`) of which ``a`` is the image under a checked symmetry
+        that fixes the query; None if there is none."""
         if not group:
-            return False
-        for b, theirs in group:
-            gone, new = theirs - mine, mine - theirs
-            if len(gone) != 1 or len(new) != 1:
-                continue
-            (c1,), (c2,) = gone, new
-            if not self._swap_ok(c1, c2):
-                continue
-            if self._maps(b, a, {c1: c2, c2: c1}):
-                return True
-        return False
+            return None
+        shape, mine, raw = self._features(a)
+        for c2 in mine:
+            for b, c1 in group.get((shape, mine - {c2}), ()):
+                if c1 == c2 or not self._swap_ok(c1, c2):
+                    continue
+                if self._maps(b, raw, {c1: c2, c2: c1}):
+                    return b
+        return None
 
     def _swap_ok(self, c1, c2) -> bool:
         key = (c1, c2) if str(c1) <= str(c2) else (c2, c1)
@@ -226,31 +245,17 @@ class Twins:
             self._checked[key] = got
         return got
 
-    def _maps(self, b: Arg, a: Arg, sigma: dict) -> bool:
-        """Does σ map b's ground rules exactly onto a's?"""
-        gp = self.gp
-        rules, index = gp.rules, gp.index
+    def _maps(self, b: Arg, want: frozenset, sigma: dict) -> bool:
+        """Does σ map b's ground rules exactly onto ``want`` (an argument's ground rules, raw)?"""
 
-        def image(lid: int) -> int | None:
-            lit = gp.lit(lid)
-            return index.get(Literal(lit.predicate, tuple(Const(sigma.get(t.value, t.value)) if t.value in sigma else t
-                                                            for t in lit.args), lit.negated))
+        def image(l: tuple) -> tuple:
+            p, n, vs = l
+            return (p, n, tuple([sigma.get(v, v) for v in vs]))
 
-        want = set()
-        for r in a.rules:
-            g = rules[r]
-            want.add((g.source_index, g.head, frozenset(g.body)))
-        for r in b.rules:
-            g = rules[r]
-            h = image(g.head)
-            if h is None:
-                return False
-            body = []
-            for x in g.body:
-                y = image(x)
-                if y is None:
-                    return False
-                body.append(y)
-            if (g.source_index, h, frozenset(body)) not in want:
+        got = self._features(b)[2]
+        if len(got) != len(want):
+            return False
+        for src, h, body in got:
+            if (src, image(h), None if body is None else frozenset(image(x) for x in body)) not in want:
                 return False
         return True
