@@ -35,7 +35,7 @@ rules.  No recursion: a chain of 100 000 rules is an iteration.
 
 from __future__ import annotations
 
-from typing import Iterable, Iterator
+from typing import Iterable
 
 from .budget import no_cyclic_gc
 from .builtins import holds
@@ -403,22 +403,24 @@ class DemandGrounder:
             self._index_masks.setdefault(key, []).append(positions)
         return ix.get(values, [])
 
-    def _join(self, c: _Consumer, dpos: int, new_args, delta_sets: dict, delta_index: dict) -> Iterator[list]:
+    def _join(self, c: _Consumer, dpos: int, new_args, delta_sets: dict, delta_index: dict) -> list[list]:
         """Bindings of ``c``'s body: with ``dpos`` >= 0, literal ``dpos`` from ``new_args``, earlier ones
         from before this round, later ones from all of F; with ``dpos`` = -1, everything from F.  Each body
-        literal is demanded (a call) with the bindings known when it is reached."""
+        literal is demanded (a call) with the bindings known when it is reached.  All bindings are found
+        before any is completed, so F does not grow under the join (except by the facts a call opens,
+        which the join may then use: they are in F)."""
         plan = c.rule
         keys = plan.keys
         n = len(keys)
         checks = c.checks
         b0 = c.seed
         if n == 0:  # its built-ins are tested by `_complete`
-            yield b0
-            return
+            return [b0]
         if checks[0] and not _builtins_hold(checks[0], b0):
-            return
+            return []
         access = c.access
         calls = self._calls
+        lookup = self._lookup
 
         def cands(i: int, b: list) -> list:
             key = keys[i]
@@ -435,20 +437,22 @@ class DemandGrounder:
                 self._call(key, call[1])
             if i == dpos:
                 if not positions:
-                    return list(new_args)
+                    return new_args
                 dix = delta_index.get((key, positions))
                 if dix is None:
                     dix = delta_index[(key, positions)] = {}
                     for a in new_args:
                         dix.setdefault(tuple([a[p] for p in positions]), []).append(a)
-                return dix.get(values, [])
-            found = self._lookup(key, positions, values)
+                return dix.get(values, ())
+            found = lookup(key, positions, values)
             if i < dpos:
                 ds = delta_sets.get(key)
                 if ds:
                     return [a for a in found if a not in ds]
-            return list(found)
+            return found
 
+        out: list[list] = []
+        last = n - 1
         stack: list[list] = [[0, b0, cands(0, b0), 0]]
         while stack:
             frame = stack[-1]
@@ -465,13 +469,14 @@ class DemandGrounder:
                     continue
             else:
                 nb = b
-            chk = checks[i + 1]
-            if chk and i + 1 < n and not _builtins_hold(chk, nb):
+            if i == last:
+                out.append(nb)
                 continue
-            if i + 1 == n:
-                yield nb
-            else:
-                stack.append([i + 1, nb, cands(i + 1, nb), 0])
+            chk = checks[i + 1]
+            if chk and not _builtins_hold(chk, nb):
+                continue
+            stack.append([i + 1, nb, cands(i + 1, nb), 0])
+        return out
 
     def _complete(self, c: _Consumer, binding: list) -> None:
         """Bind the slots no body literal binds (over the Herbrand universe) and test the last built-ins."""
