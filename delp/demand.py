@@ -7,7 +7,7 @@ that, after ``demand(q)``, the set R of *demanded* ground literals is closed und
 
 1. **rules, backwards** — for l in R, every ground instance of a rule with head l whose body has a
    defeasible derivation (lies in F) is in the program, and its body literals are in R;
-2. **complements** — for l in R, its complement is in R;
+2. **complements** — for l in R ∩ F, and for the query, its complement is in R;
 3. **strict rules, forwards** — for l in R ∩ F that Π does not derive, every ground instance of a strict
    rule with l in its body and the rest of its body in F is in the program, and its head and other body
    literals are in R.
@@ -18,7 +18,19 @@ leaves out the literals Π derives (its strict consequences, `delp.consistency`,
 a literal disagrees with no literal that has an argument (Π ∪ {l, h} is Π ∪ {h}), no minimal argument has
 a rule for it, and a strict rule that needs it together with an argument's conclusion m is reached from m.
 Without this, one fact such as small(b1) would pull in same_size(X, Y) for every pair of small boxes, and
-rule (97) of the paper ~select_ot(X) for every box — the whole program at the first query.  So
+rule (97) of the paper ~select_ot(X) for every box — the whole program at the first query.  (2) leaves out
+the complements of literals outside F: such a literal is in no argument, so no argument is attacked at it,
+and an attacker that disagrees with a literal of an argument is reached from that literal's consequences.
+In the paper's arena, nearer_than(Y, X, store) for a box Y far from the store would otherwise bring in
+rules (31)-(35) for ~nearer_than(Y, X, store), which no argument ever uses.  Every literal the program
+holds is in F or is the complement of one, so each has been a call, with its complement: its rules and
+its membership of F are final when it first appears.
+
+Two kinds of defeasible instances are not kept, although their heads enter F as usual: those whose head
+Π derives (a minimal argument has no rule for a literal Π derives) and those whose head's complement Π
+derives (an argument with such a rule would derive a complementary pair with Π).  A call of a literal Π
+derives opens no defeasible rule at all.  In the arena these are rules (28)-(30) for boxes of known size.
+So
 each computation of the engine about literals of R — arguments, strict closures, disagreement,
 counter-arguments, specificity, concordance — sees exactly the rules the whole ground program would give
 it, and computes the same result; and what it has computed stays true when later queries grow the
@@ -45,6 +57,7 @@ from .program import Program
 from .terms import Builtin, BuiltinOp, Const, Literal, Rule, RuleKind, Var
 
 Pattern = tuple  # of Const | None (None: open)
+_IN_F = object()  # the pending "binding" of a head that enters F without a kept instance (`DemandGrounder._emit`)
 Call = tuple[Key, Pattern]
 
 
@@ -133,7 +146,7 @@ class _Consumer:
     literal; ``forward`` consumers demand their heads.  For each body position it knows which argument
     positions are bound when the join reaches it, which slots it binds, and which built-ins it can test."""
 
-    __slots__ = ("rule", "seed", "forward", "born", "access", "checks", "free")
+    __slots__ = ("rule", "seed", "forward", "born", "access", "checks", "free", "fixed")
 
     def __init__(self, rule: _Compiled, seed: list, forward: bool, born: int) -> None:
         self.rule = rule
@@ -141,6 +154,13 @@ class _Consumer:
         self.forward = forward
         self.born = born  # the round in which it was created
         self.access, self.checks, self.free = rule.shape(tuple(v is not None for v in seed))
+        # per body position: the argument positions the seed alone binds and their values (None if none),
+        # which every literal joined there must have
+        fixed = []
+        for terms in rule.lits:
+            ps = tuple(p for p, (is_c, x) in enumerate(terms) if is_c or seed[x] is not None)
+            fixed.append((ps, tuple(x if is_c else seed[x] for is_c, x in (terms[p] for p in ps))) if ps else None)
+        self.fixed = tuple(fixed)
 
 
 def _bind(terms: tuple, values: tuple, nvars: int) -> list | None:
@@ -262,7 +282,9 @@ class DemandGrounder:
 
     def _demand(self, literals: Iterable[Literal]) -> bool:
         for lit in literals:
-            self._call(_key(lit), tuple([a.value for a in lit.args]))
+            key, args = _key(lit), tuple([a.value for a in lit.args])
+            self._call(key, args)
+            self._call((key[0], key[1], not key[2]), args)  # a query's answer weighs both
         if not self._new_consumers and not self._delta and not self._pending:
             return False
         self._run()
@@ -270,15 +292,14 @@ class DemandGrounder:
 
     # --- calls ------------------------------------------------------------------------------------
     def _call(self, key: Key, pattern: Pattern) -> None:
-        for k in (key, (key[0], key[1], not key[2])):
-            c = (k, pattern)
-            if c in self._calls:
-                continue
-            self._calls.add(c)
-            if self._subsumed(k, pattern):
-                continue
-            self._call_masks.setdefault(k, set()).add(tuple(p is None for p in pattern))
-            self._open(k, pattern)
+        c = (key, pattern)
+        if c in self._calls:
+            return
+        self._calls.add(c)
+        if self._subsumed(key, pattern):
+            return
+        self._call_masks.setdefault(key, set()).add(tuple(p is None for p in pattern))
+        self._open(key, pattern)
 
     def _subsumed(self, key: Key, pattern: Pattern) -> bool:
         """Is a more general call already open (its consumers produce everything this one would)?"""
@@ -307,7 +328,12 @@ class DemandGrounder:
             if all(p is None or p == a for p, a in zip(pattern, args)):
                 self._facts_emitted.add(ri)
                 self._emit_fact(key, args, ri)
+        # a defeasible rule for a literal Π derives is in no argument (module docstring): not opened
+        proved = self._pi.get(key) if None not in pattern else None
+        proved = proved is not None and pattern in proved
         for plan in self._plans_by_head.get(key, ()):
+            if proved and plan.kind is RuleKind.DEFEASIBLE:
+                continue
             seed = _bind(plan.head, pattern, plan.nvars)
             if seed is not None:
                 self._consumer(plan, seed, False)
@@ -332,6 +358,9 @@ class DemandGrounder:
         for positions in self._index_masks.get(key, ()):
             self._index[(key, positions)].setdefault(tuple([args[p] for p in positions]), []).append(args)
         self._delta.setdefault(key, []).append(args)
+        comp = (key[0], key[1], not key[2])
+        if (comp, args) not in self._calls:
+            self._call(comp, args)  # condition 2, for a literal of F
         pi = self._pi.get(key)
         if pi is not None and args in pi:
             return  # a strict consequence of Π: nothing to follow forwards (module docstring)
@@ -352,11 +381,22 @@ class DemandGrounder:
         if ident in self._emitted:
             return
         self._emitted.add(ident)
-        self._count()
         args = tuple([x if is_c else binding[x] for is_c, x in plan.head])
         key = plan.head_key
-        binding = values
-        self._pending.append((plan.index, binding, key, args))
+        if plan.kind is RuleKind.DEFEASIBLE and self._pi:
+            # an instance whose head Π derives, or whose head's complement Π derives, is in no argument
+            # (module docstring): not kept; its head is in F all the same (a defeasible derivation)
+            pi = self._pi
+            got = pi.get(key)
+            if got is not None and args in got:
+                return  # F has the head through Π
+            got = pi.get((key[0], key[1], not key[2]))
+            if got is not None and args in got:
+                self._pending.append((plan.index, _IN_F, key, args))
+                self._add(key, args)
+                return
+        self._count()
+        self._pending.append((plan.index, values, key, args))
         self._add(key, args)
         if c.forward:
             self._call(key, args)
@@ -384,6 +424,16 @@ class DemandGrounder:
                 for c, pos in list(self._consumers_by_key.get(k, ())):
                     if c.born >= old:
                         continue
+                    fixed = c.fixed[pos]
+                    if fixed is not None:  # no new literal has the values the seed fixes there: no join
+                        positions, values = fixed
+                        dix = delta_index.get((k, positions))
+                        if dix is None:
+                            dix = delta_index[(k, positions)] = {}
+                            for a in new_args:
+                                dix.setdefault(tuple([a[p] for p in positions]), []).append(a)
+                        if values not in dix:
+                            continue
                     for b in self._join(c, pos, new_args, delta_sets, delta_index):
                         self._complete(c, b)
             # new consumers: joined against all of F
@@ -537,6 +587,8 @@ class DemandGrounder:
         for ri, binding, key, args in pending:
             hid = self._intern(key, args)
             gp.derivable.add(hid)
+            if binding is _IN_F:  # a literal of F whose instance is not kept (`_emit`)
+                continue
             if binding is None:  # a ground fact
                 ident = (RuleKind.FACT, hid, frozenset())
                 if ident not in self._seen_rules:

@@ -22,12 +22,15 @@ that σ moves, *if f or σ(f) is matched by a call made so far, σ(f) is a fact*
 σ(c), σ(g) is matched by c; each direction of the equality then follows.  Checking it touches only the facts
 that mention a moved constant: a few per box in the arena.
 
-**Π's consequences.**  The evaluation follows a literal of F forwards through strict rules only if it is
-not a strict consequence of Π (`delp.demand`), a test that reads Π's consequences rather than a call.  Its
-outcome is σ-invariant all the same: every literal of F matches a call, the call opens every rule for it,
-and the joins call every body literal — so each fact of each strict derivation of a literal of F from Π
-matches a call, σ maps those facts onto facts, and σ maps the derivation onto one of σ(l) (and back, for
-σ(l) in F).  `tests/test_symmetry.py` checks this consequence on random programs.
+**Π's consequences.**  Three steps of the evaluation read Π's strict consequences rather than a call
+(`delp.demand`): a literal of F is followed forwards through strict rules only if Π does not derive it; a
+call of a literal Π derives opens no defeasible rule; a defeasible instance is not kept if Π derives its
+head or its head's complement.  Each tests a literal l that matches a call (a literal of F, a called
+literal, or the complement of a literal of F, which is called too), and its outcome is σ-invariant all
+the same: the call opens every strict rule for l, and the joins call every body literal — so each fact of
+each strict derivation of l from Π matches a call, σ maps those facts onto facts, and σ maps the
+derivation onto one of σ(l) (and back).  `tests/test_symmetry.py` checks this consequence on random
+programs.
 
 **Within one query.**  If σ fixes the constants of q and satisfies the condition once q's cone is
 built, σ maps that cone onto itself: an automorphism of everything q's answer depends on.  It maps each

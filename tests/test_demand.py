@@ -182,3 +182,72 @@ def test_consequences_of_pi_are_not_followed_forwards():
     n_same = sum(1 for g in r.gp.rules if r.gp.lit(g.head).predicate == "same_size")
     assert heads == {"p", "same_size"} and n_same == 1  # same_size(b1, b2) only, not 29 x 29 pairs
     assert str(Reasoner(Program.from_text(text), grounding="full").query("p(b1)").status) == "UNDECIDED"
+
+
+def _rules(r) -> set[str]:
+    return {str(g) for g in r.gp.rules}
+
+
+def test_complements_of_literals_outside_f_are_not_demanded():
+    # t -< q needs q, which nothing derives: q is in no argument, so nothing is ever attacked at q, and the
+    # rule for its complement, ~q -< s, is not ground for the query t (whole grounding has it).  t has no
+    # argument either way: UNDECIDED in both.
+    text = "s. t -< q. ~q -< s."
+    demand, full = (Reasoner(Program.from_text(text), grounding=g) for g in ("demand", "full"))
+    assert str(demand.query("t").status) == str(full.query("t").status) == "UNDECIDED"
+    assert "~q -< s" not in _rules(demand) and "~q -< s" in _rules(full)
+    # asked for itself, ~q is demanded with its rule, and answered alike
+    assert answers(text, "demand", ["t", "~q", "q"]) == answers(text, "full", ["t", "~q", "q"])
+
+
+def test_defeasible_rules_for_what_pi_decides_are_not_kept():
+    # Π derives ~p (from the fact a): an argument with p -< a would derive p and ~p, so none has it; and Π
+    # derives r, so a minimal argument for r is the empty one and r -< a is in none.  Neither is ground on
+    # demand; both are with whole grounding; the answers and explanations are the same (p: NO, r: YES).
+    text = "a. ~p <- a. p -< a. r <- a. r -< a. t -< p, r."
+    demand = Reasoner(Program.from_text(text), grounding="demand")
+    assert [str(demand.query(q).status) for q in ("p", "r", "t")] == ["NO", "YES", "UNDECIDED"]
+    assert not {"p -< a", "r -< a"} & _rules(demand)
+    qs = ["p", "~p", "r", "~r", "t", "~t"]
+    assert answers(text, "demand", qs) == answers(text, "full", qs)
+
+
+def test_a_literal_first_met_as_the_complement_of_a_fact_is_demanded_in_full():
+    # Found by the property test above (with 4,000 examples).  The fact ~r(b) is a strict consequence of
+    # Π; had its complement r(b) not been demanded with it, r(b) would have entered the ground program
+    # (paired with ~r(b)) without its rules, and its membership of F would have changed later — when p(b)
+    # -< true made r(b) derivable through r(X) <- p(X) — behind the back of the memos built on the first
+    # query.  {p(b) -< true} derives r(b), contradicting ~r(b): no argument, p(b) is UNDECIDED.
+    text = "p(X) -< true.\np(X) <- p(X).\np(Y) <- ~r(X), ~p(X).\nr(X) <- p(X).\n~p(a).\n~r(b)."
+    assert answers(text, "demand", ["p(a)", "p(b)"]) == answers(text, "full", ["p(a)", "p(b)"])
+    assert [a[0] for a in answers(text, "demand", ["p(a)", "p(b)"])] == ["NO", "UNDECIDED"]
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(fo_program(), st.randoms(use_true_random=False))
+def test_every_literal_of_the_ground_program_has_been_a_call(text, rnd):
+    # The memos of the engine (strict closure, arguments, conflicts, specificity) take in what a literal's
+    # rules and F-membership are when the literal first appears, and never look again (delp/demand.py).
+    # That is sound only if every literal the ground program holds — including the complement that
+    # interning pairs with each literal — has been called, so that its rules are all there: checked here
+    # after a random sequence of queries, against the calls recorded (a call with open arguments covers
+    # every literal that matches it).
+    from itertools import product
+
+    from delp.errors import ContradictoryStrictPart
+
+    try:
+        r = Reasoner(Program.from_text(text), grounding="demand")
+    except ContradictoryStrictPart:
+        return
+    qs = queries()
+    rnd.shuffle(qs)
+    for q in qs[: rnd.randint(1, len(qs))]:
+        r.query(q)
+    calls = r._grounder.calls
+    for lit in r.gp.literals:
+        key, args = (lit.predicate, lit.arity, lit.negated), tuple(a.value for a in lit.args)
+        assert any(
+            (key, tuple(None if o else a for a, o in zip(args, mask))) in calls
+            for mask in product((False, True), repeat=len(args))
+        ), lit
