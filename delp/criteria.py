@@ -39,9 +39,13 @@ class GeneralizedSpecificity:
     name = "specificity"
     prune_trivial = True  # leave out strict rules that give trivial activations only (`activation_sets`)
 
-    def __init__(self, gp: GroundProgram, meter: Meter) -> None:
+    def __init__(self, gp: GroundProgram, meter: Meter, base: set[int] | None = None) -> None:
+        """``base``: the strict closure of Π (facts included), kept up to date by its `Closure`; with it, a
+        comparison that fails is usually settled by one activation set (`_witness`)."""
         self.gp = gp
         self.meter = meter
+        self.base = base
+        self._witnesses: dict[int, frozenset[int] | None] = {}
         self.strict_only = Closure(gp, ())  # Π_G: strict rules, empty base
         self._strict_rules_for: dict[int, list[tuple[tuple[int, ...], None]]] = {}
         self._global: dict[int, Family] = {}  # families using Π_G only (valid where A plays no part)
@@ -226,7 +230,31 @@ class GeneralizedSpecificity:
 
     def at_least(self, a: Arg, b: Arg) -> bool:
         """a ⪰ b: every non-trivial activation set of a activates b."""
+        w = self._witness(a)
+        if w is not None and not self._activated(w, b):
+            return False  # a non-trivial activation set of a that does not activate b
         return all(self._activated(h, b) for h in self.activation_sets(a))
+
+    def _witness(self, a: Arg) -> frozenset[int] | None:
+        """One non-trivial activation set of ``a``, found without the minimal ones: the literals of Π's
+        closure from which ``a``'s conclusion may be derived, with ``a``'s leaves (the body literals its
+        rules do not conclude).  Π ∪ A derives the conclusion from these alone, so they activate ``a``; it
+        is checked, with non-triviality, and None is returned where either fails.  If it does not
+        activate b, a ⪰ b is false at once — the usual outcome — and ``a``'s minimal activation sets are
+        not computed for it."""
+        got = self._witnesses.get(a.id, False)
+        if got is False:
+            got = None
+            if self.base is not None and a.rules:
+                leaves, _ = self._shape(a)
+                rel = self._relevant(a)
+                h = frozenset(leaves).union(rel.intersection(self.base)) if self.base else frozenset(leaves)
+                if h <= self.gp.derivable and not self._trivially(h, a.conclusion) and self.strict_only.derives(
+                    a.conclusion, h, a.rules, rel
+                ):
+                    got = h
+            self._witnesses[a.id] = got
+        return got
 
     def better(self, a: Arg, b: Arg) -> bool:
         key = (a.id, b.id)

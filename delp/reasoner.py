@@ -101,7 +101,7 @@ class Reasoner:
         self.args = ArgumentBase(self.gp, self.closure, self.meter)
         self.conflicts = Conflicts(self.gp, self.closure, self.args)
         if criterion == "specificity":
-            self.criterion = GeneralizedSpecificity(self.gp, self.meter)
+            self.criterion = GeneralizedSpecificity(self.gp, self.meter, self.closure.base)
         else:
             pairs = [(p.higher, p.lower) for p in program.priorities]
             self.criterion = RulePriority(self.gp, transitive_priorities(pairs), self.meter)

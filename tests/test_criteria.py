@@ -1,6 +1,10 @@
 """delp.criteria: generalized specificity (Def. 3.5) and rule priorities."""
 
+from hypothesis import HealthCheck, assume, given, settings
+
+from delp import ContradictoryStrictPart, Program, Reasoner
 from helpers import reasoner
+from strategies import all_literals, clauses
 
 
 def compare(text, l1, l2, criterion="specificity"):
@@ -126,3 +130,53 @@ def test_leaving_out_trivial_strict_rules_changes_no_activation_set():
         affected = plain._affected(a)
         fewer += any(not any(b in affected for b in body) for body, _ in rules)
     assert fewer > 0
+
+
+def _witness_agrees(r) -> int:
+    """Every witness is a non-trivial activation set (it activates its argument, and Π_G alone does not
+    derive the conclusion from it), and a ⪰ b with witnesses is a ⪰ b from the minimal sets alone, for
+    every ordered pair of arguments built; returns how many witnesses were checked."""
+    crit = r.criterion
+    plain = type(crit)(r.gp, r.meter)  # no base: no witnesses
+    args = r.args.all
+    n = 0
+    for a in args:
+        w = crit._witness(a)
+        if w is not None:
+            n += 1
+            assert w <= r.gp.derivable
+            assert a.conclusion in crit.strict_only.extend(w, a.rules) or a.conclusion in w
+            assert a.conclusion not in w and a.conclusion not in crit.strict_only.extend(w)
+        for b in args:
+            assert crit.at_least(a, b) == plain.at_least(a, b), (a, b)
+    return n
+
+
+def test_the_witness_of_an_argument_changes_no_comparison_on_the_paper_and_the_arena():
+    # at_least tries one activation set of a (its witness: Π's relevant closure with a's leaves) before
+    # the minimal ones; it may only refute a ⪰ b, never change it.  Checked for every pair of arguments of
+    # the paper's Example 3 and of a 16-box arena decision with modelling.
+    from pathlib import Path
+
+    from delp import Program, Reasoner
+    from helpers import PROGRAMS
+
+    total = 0
+    for path in [PROGRAMS / "paper" / "example3_khep1_modelling.delp", Path(__file__).parent / "data" / "arena16_level1.delp"]:
+        r = Reasoner(Program.from_files([path]), grounding="demand")
+        for i in range(1, 5):
+            r.query(f"choose(box{i})")
+        total += _witness_agrees(r)
+    assert total > 100
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(clauses())
+def test_the_witness_changes_no_comparison(cls):
+    try:
+        r = Reasoner(Program.from_text("\n".join(cls)))
+    except ContradictoryStrictPart:
+        assume(False)
+    for l in all_literals():
+        r.arguments(l)
+    _witness_agrees(r)
