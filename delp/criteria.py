@@ -237,11 +237,13 @@ class GeneralizedSpecificity:
 
     def _witness(self, a: Arg) -> frozenset[int] | None:
         """One non-trivial activation set of ``a``, found without the minimal ones: the literals of Π's
-        closure from which ``a``'s conclusion may be derived, with ``a``'s leaves (the body literals its
-        rules do not conclude).  Π ∪ A derives the conclusion from these alone, so they activate ``a``; it
-        is checked, with non-triviality, and None is returned where either fails.  If it does not
-        activate b, a ⪰ b is false at once — the usual outcome — and ``a``'s minimal activation sets are
-        not computed for it."""
+        closure from which ``a``'s conclusion may be derived (`_relevant`), with ``a``'s leaves (the body
+        literals its rules do not conclude).  They activate ``a``: each literal of a derivation of the
+        conclusion from Π ∪ A is relevant to it, and each one of Π's closure is in the set, so Π_G ∪ A
+        derives the rest from them.  They lie in F (each has a derivation from Π ∪ A).  Non-triviality is
+        checked: None where Π_G derives the conclusion from them alone.  If the witness does not activate
+        b, a ⪰ b is false at once — the usual outcome — and ``a``'s minimal activation sets are not
+        computed for it."""
         got = self._witnesses.get(a.id, False)
         if got is False:
             got = None
@@ -249,9 +251,7 @@ class GeneralizedSpecificity:
                 leaves, _ = self._shape(a)
                 rel = self._relevant(a)
                 h = frozenset(leaves).union(rel.intersection(self.base)) if self.base else frozenset(leaves)
-                if h <= self.gp.derivable and not self._trivially(h, a.conclusion) and self.strict_only.derives(
-                    a.conclusion, h, a.rules, rel
-                ):
+                if not self._trivially(h, a.conclusion):
                     got = h
             self._witnesses[a.id] = got
         return got
