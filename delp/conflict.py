@@ -71,6 +71,17 @@ class Conflicts:
         self._disagreeing[h] = got
         return got
 
+    def attackers(self, target: Arg) -> set[int]:
+        """The ids of the arguments that counter-argue ``target``: those of `counter_arguments`, found
+        without its sub-arguments (every literal of ``target``'s closure is the conclusion of one of its
+        sub-arguments: a least subset of its rules that derives it)."""
+        ids: set[int] = set()
+        for h in target.derived:
+            for x in self.disagreeing(h):
+                for attacker in self.args.arguments(x):
+                    ids.add(attacker.id)
+        return ids
+
     def counter_arguments(self, target: Arg) -> tuple[tuple[Arg, Arg], ...]:
         """(attacker, disagreement sub-argument) pairs against ``target``, in a stable order."""
         got = self._attackers.get(target.id)

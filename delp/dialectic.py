@@ -601,7 +601,7 @@ class Dialectic:
         """How many arguments counter-argue ``a``: a cheap bound on its possible replies."""
         got = self._attackers.get(a.id)
         if got is None:
-            got = self._attackers[a.id] = len({x.id for x, _ in self.conflicts.counter_arguments(a)})
+            got = self._attackers[a.id] = len(self.conflicts.attackers(a))
         return got
 
     def _next(self, seq, cursor: int, after_blocking: bool) -> tuple[int, Defeat | None]:

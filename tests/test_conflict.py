@@ -33,3 +33,41 @@ def test_counter_argument_at_a_strictly_derived_sub_conclusion():
     (arg,) = r.arguments("p")
     attacks = r.conflicts.counter_arguments(r.args.all[arg.key])
     assert [(str(r.gp.lit(x.conclusion)), str(r.gp.lit(s.conclusion))) for x, s in attacks] == [("~t", "p"), ("~t", "t")]
+
+
+from hypothesis import HealthCheck, assume, given, settings
+
+from delp import BudgetExceeded, ContradictoryStrictPart, Program, Reasoner
+from strategies import all_literals, clauses, unary_programs
+
+
+def _attackers_agree(r) -> None:
+    for t in list(r.args.all):
+        assert r.conflicts.attackers(t) == {x.id for x, _ in r.conflicts.counter_arguments(t)}
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(clauses())
+def test_the_attackers_are_those_of_the_counter_arguments(cls):
+    # `attackers` (the search's ordering key) skips the sub-arguments: every literal of an argument's
+    # closure is the conclusion of one of its sub-arguments, so no attacker is lost or added
+    try:
+        r = Reasoner(Program.from_text("\n".join(cls)))
+    except ContradictoryStrictPart:
+        assume(False)
+    for l in all_literals():
+        r.arguments(l)
+    _attackers_agree(r)
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(unary_programs())
+def test_the_attackers_are_those_of_the_counter_arguments_on_demand(case):
+    text, queries = case
+    try:
+        r = Reasoner(Program.from_text(text), grounding="demand")
+        for q in queries:
+            r.arguments(q)
+    except (ContradictoryStrictPart, BudgetExceeded):
+        assume(False)
+    _attackers_agree(r)
