@@ -106,7 +106,8 @@ class _Compiled:
     def shape(self, seeded: tuple[bool, ...]) -> tuple:
         """For a seed binding the slots marked in ``seeded``: per body position, the argument positions
         bound when the join reaches it, their terms, and the slots it binds; the built-ins testable after
-        each position; and the slots left free (ranging over the Herbrand universe)."""
+        each position; the slots left free (ranging over the Herbrand universe); and per body position the
+        argument positions the seed alone binds, with their terms."""
         got = self._shapes.get(seeded)
         if got is not None:
             return got
@@ -137,7 +138,12 @@ class _Compiled:
             checks.append(ready())
         free = tuple(i for i in range(self.nvars) if i not in bound)
         checks[-1] = checks[-1] + tuple(pending)  # built-ins on free slots: after completion
-        got = self._shapes[seeded] = (tuple(access), tuple(checks), free)
+        # per body literal: the positions the seed alone binds, and their terms (`_Consumer.fixed`)
+        fixed = []
+        for terms in self.lits:
+            ps = tuple(p for p, (is_c, x) in enumerate(terms) if is_c or seeded[x])
+            fixed.append((ps, tuple(terms[p] for p in ps)))
+        got = self._shapes[seeded] = (tuple(access), tuple(checks), free, tuple(fixed))
         return got
 
 
@@ -153,14 +159,12 @@ class _Consumer:
         self.seed = seed
         self.forward = forward
         self.born = born  # the round in which it was created
-        self.access, self.checks, self.free = rule.shape(tuple(v is not None for v in seed))
+        self.access, self.checks, self.free, seeded = rule.shape(tuple(v is not None for v in seed))
         # per body position: the argument positions the seed alone binds and their values (None if none),
         # which every literal joined there must have
-        fixed = []
-        for terms in rule.lits:
-            ps = tuple(p for p, (is_c, x) in enumerate(terms) if is_c or seed[x] is not None)
-            fixed.append((ps, tuple(x if is_c else seed[x] for is_c, x in (terms[p] for p in ps))) if ps else None)
-        self.fixed = tuple(fixed)
+        self.fixed = tuple(
+            (ps, tuple([x if is_c else seed[x] for is_c, x in terms])) if ps else None for ps, terms in seeded
+        )
 
 
 def _bind(terms: tuple, values: tuple, nvars: int) -> list | None:
