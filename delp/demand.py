@@ -23,8 +23,9 @@ the complements of literals outside F: such a literal is in no argument, so no a
 and an attacker that disagrees with a literal of an argument is reached from that literal's consequences.
 In the paper's arena, nearer_than(Y, X, store) for a box Y far from the store would otherwise bring in
 rules (31)-(35) for ~nearer_than(Y, X, store), which no argument ever uses.  Every literal the program
-holds is in F or is the complement of one, so each has been a call, with its complement: its rules and
-its membership of F are final when it first appears.
+holds is in F or is the complement of one, so each has been a call — or no rule and no fact has its
+predicate and sign, and it can never be in F: its rules and its membership of F are final when it first
+appears.
 
 Two kinds of defeasible instances are not kept, although their heads enter F as usual: those whose head
 Π derives (a minimal argument has no rule for a literal Π derives) and those whose head's complement Π
@@ -363,8 +364,8 @@ class DemandGrounder:
             self._index[(key, positions)].setdefault(tuple([args[p] for p in positions]), []).append(args)
         self._delta.setdefault(key, []).append(args)
         comp = (key[0], key[1], not key[2])
-        if (comp, args) not in self._calls:
-            self._call(comp, args)  # condition 2, for a literal of F
+        if (comp, args) not in self._calls and (comp in self._plans_by_head or comp in self._facts):
+            self._call(comp, args)  # condition 2, for a literal of F (one no rule or fact can derive: never in F)
         pi = self._pi.get(key)
         if pi is not None and args in pi:
             return  # a strict consequence of Π: nothing to follow forwards (module docstring)

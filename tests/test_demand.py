@@ -229,9 +229,9 @@ def test_every_literal_of_the_ground_program_has_been_a_call(text, rnd):
     # The memos of the engine (strict closure, arguments, conflicts, specificity) take in what a literal's
     # rules and F-membership are when the literal first appears, and never look again (delp/demand.py).
     # That is sound only if every literal the ground program holds — including the complement that
-    # interning pairs with each literal — has been called, so that its rules are all there: checked here
-    # after a random sequence of queries, against the calls recorded (a call with open arguments covers
-    # every literal that matches it).
+    # interning pairs with each literal — has been called, so that its rules are all there, or can never
+    # be in F (no rule and no fact has its predicate and sign): checked here after a random sequence of
+    # queries, against the calls recorded (a call with open arguments covers every literal that matches it).
     from itertools import product
 
     from delp.errors import ContradictoryStrictPart
@@ -245,9 +245,10 @@ def test_every_literal_of_the_ground_program_has_been_a_call(text, rnd):
     for q in qs[: rnd.randint(1, len(qs))]:
         r.query(q)
     calls = r._grounder.calls
+    heads = {(x.head.predicate, x.head.arity, x.head.negated) for x in r.program.rules}
     for lit in r.gp.literals:
         key, args = (lit.predicate, lit.arity, lit.negated), tuple(a.value for a in lit.args)
-        assert any(
+        assert key not in heads or any(
             (key, tuple(None if o else a for a, o in zip(args, mask))) in calls
             for mask in product((False, True), repeat=len(args))
         ), lit
