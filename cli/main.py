@@ -14,7 +14,7 @@ from typing import Sequence
 import click
 from rich.console import Console
 
-from delp import Budget, DelpError, Program, Reasoner
+from delp import Budget, DelpError, Program, Reasoner, no_cyclic_gc
 from delp.terms import RuleKind
 
 from . import present
@@ -170,6 +170,18 @@ def query(file, queries, includes, criterion, as_json, fmt, explain, full, lines
         prog = load_program(file, includes)
         r = Reasoner(prog, criterion, make_budget(max_arguments, max_tree_nodes, max_seconds), grounding=grounding)
         parsed = [(q, r.parse(q)) for q in queries]
+        if fmt == "text" and not explain:
+            # statuses alone: `Reasoner.status` may read them off symmetric queries (docs/api.md)
+            with no_cyclic_gc():
+                lines_out = [
+                    present.status_line(l, r.status(l))
+                    for _, lit in parsed
+                    for l in ([lit] if lit.is_ground else r.instances(lit))
+                ]
+            console, ascii_only = make_console(ascii_only, width)
+            for line in lines_out:
+                console.print(line, markup=False, soft_wrap=True)
+            return
         want_trees = explain or fmt == "dot"
         results = []
         for text, lit in parsed:

@@ -171,7 +171,12 @@ def argument_text(a: Argument, labels: bool = True) -> str:
 
 
 def answer_line(ans: Answer) -> str:
-    return f"{ans.query}: {ans.status.value}"
+    return status_line(ans.query, ans.status)
+
+
+def status_line(query, status) -> str:
+    """``query: STATUS``, the plain answer of `delp query`."""
+    return f"{query}: {status.value}"
 
 
 def outcome(node: TreeNode) -> str:

@@ -131,3 +131,18 @@ def test_grounding_modes_print_the_same_explanation():
     ]
     assert "choose(box1): UNDECIDED" in outs[0]
     assert outs[0] == outs[1] == outs[2]
+
+
+def test_plain_answers_are_the_statuses_of_the_json_answers():
+    # text output without --explain prints statuses only (Reasoner.status, which reads symmetric queries
+    # off earlier ones); they must be the answers of the full search that --json reports, on a 16-box
+    # arena decision with modelling where most statuses are read off
+    from pathlib import Path
+
+    prog = str(Path(__file__).parent / "data" / "arena16_level1.delp")
+    text = run("query", prog, "choose(X)", "~choose(box3)")
+    doc = json.loads(run("query", prog, "choose(X)", "~choose(box3)", "--json").output)
+    want = [f"{i['query']}: {i['answer']}" for i in doc["results"][0]["instances"]]
+    want.append(f"{doc['results'][1]['query']}: {doc['results'][1]['answer']}")
+    assert text.exit_code == 0 and text.output.splitlines() == want
+    assert len(want) > 16
