@@ -250,7 +250,7 @@ class GeneralizedSpecificity:
             if self.base is not None and a.rules:
                 leaves, _ = self._shape(a)
                 rel = self._relevant(a)
-                h = frozenset(leaves).union(rel.intersection(self.base)) if self.base else frozenset(leaves)
+                h = frozenset(leaves).union(rel.intersection(self.base))
                 if not self._trivially(h, a.conclusion):
                     got = h
             self._witnesses[a.id] = got

@@ -31,8 +31,8 @@ Two kinds of defeasible instances are not kept, although their heads enter F as 
 Π derives (a minimal argument has no rule for a literal Π derives) and those whose head's complement Π
 derives (an argument with such a rule would derive a complementary pair with Π).  A call of a literal Π
 derives opens no defeasible rule at all.  In the arena these are rules (28)-(30) for boxes of known size.
-So
-each computation of the engine about literals of R — arguments, strict closures, disagreement,
+
+So each computation of the engine about literals of R — arguments, strict closures, disagreement,
 counter-arguments, specificity, concordance — sees exactly the rules the whole ground program would give
 it, and computes the same result; and what it has computed stays true when later queries grow the
 program, since growth never adds a rule whose head is already in R.  (The agreement with full grounding
@@ -196,6 +196,17 @@ def _extend(b: list, args: tuple, binds: tuple) -> list | None:
         else:
             nb[slot] = args[p]
     return nb
+
+
+def _indexed(index: dict, key: Key, positions: tuple, args_list: list) -> dict:
+    """``args_list`` (one round's new literals of ``key``) by their values at ``positions``, built once
+    per round and kept in ``index``."""
+    got = index.get((key, positions))
+    if got is None:
+        got = index[(key, positions)] = {}
+        for a in args_list:
+            got.setdefault(tuple([a[p] for p in positions]), []).append(a)
+    return got
 
 
 def _builtins_hold(checks: tuple, b: list) -> bool:
@@ -430,15 +441,8 @@ class DemandGrounder:
                     if c.born >= old:
                         continue
                     fixed = c.fixed[pos]
-                    if fixed is not None:  # no new literal has the values the seed fixes there: no join
-                        positions, values = fixed
-                        dix = delta_index.get((k, positions))
-                        if dix is None:
-                            dix = delta_index[(k, positions)] = {}
-                            for a in new_args:
-                                dix.setdefault(tuple([a[p] for p in positions]), []).append(a)
-                        if values not in dix:
-                            continue
+                    if fixed is not None and fixed[1] not in _indexed(delta_index, k, fixed[0], new_args):
+                        continue  # no new literal has the values the seed fixes there: no join
                     for b in self._join(c, pos, new_args, delta_sets, delta_index):
                         self._complete(c, b)
             # new consumers: joined against all of F
@@ -493,12 +497,7 @@ class DemandGrounder:
             if i == dpos:
                 if not positions:
                     return new_args
-                dix = delta_index.get((key, positions))
-                if dix is None:
-                    dix = delta_index[(key, positions)] = {}
-                    for a in new_args:
-                        dix.setdefault(tuple([a[p] for p in positions]), []).append(a)
-                return dix.get(values, ())
+                return _indexed(delta_index, key, positions, new_args).get(values, ())
             found = lookup(key, positions, values)
             if i < dpos:
                 ds = delta_sets.get(key)

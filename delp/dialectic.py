@@ -500,10 +500,10 @@ class Dialectic:
                         if not any(r.rules <= x.rules for x in line) and self._answerable(r, line):
                             reply = r
                             break
+                else:
+                    return False  # no proper defeater of ``a`` fits
                 if reply is None:
-                    if a.id in refuted:
-                        continue
-                    return False
+                    continue  # refuted by a leaf
                 opponents[a.id] = a
                 members.append(reply)
                 ids.add(reply.id)

@@ -1,7 +1,11 @@
 """delp.conflict: disagreement through strict rules (Def. 3.3), counter-arguments at sub-arguments (Def. 3.4)."""
 
+from hypothesis import HealthCheck, assume, given, settings
+
+from delp import BudgetExceeded, ContradictoryStrictPart, Program, Reasoner
 from delp.terms import Literal
-from helpers import reasoner
+from helpers import reasoner, with_all_arguments
+from strategies import clauses, unary_programs
 
 
 def lid(r, text):
@@ -35,11 +39,6 @@ def test_counter_argument_at_a_strictly_derived_sub_conclusion():
     assert [(str(r.gp.lit(x.conclusion)), str(r.gp.lit(s.conclusion))) for x, s in attacks] == [("~t", "p"), ("~t", "t")]
 
 
-from hypothesis import HealthCheck, assume, given, settings
-
-from delp import BudgetExceeded, ContradictoryStrictPart, Program, Reasoner
-from strategies import all_literals, clauses, unary_programs
-
 
 def _attackers_agree(r) -> None:
     for t in list(r.args.all):
@@ -51,12 +50,8 @@ def _attackers_agree(r) -> None:
 def test_the_attackers_are_those_of_the_counter_arguments(cls):
     # `attackers` (the search's ordering key) skips the sub-arguments: every literal of an argument's
     # closure is the conclusion of one of its sub-arguments, so no attacker is lost or added
-    try:
-        r = Reasoner(Program.from_text("\n".join(cls)))
-    except ContradictoryStrictPart:
-        assume(False)
-    for l in all_literals():
-        r.arguments(l)
+    r = with_all_arguments(cls)
+    assume(r is not None)
     _attackers_agree(r)
 
 

@@ -2,9 +2,8 @@
 
 from hypothesis import HealthCheck, assume, given, settings
 
-from delp import ContradictoryStrictPart, Program, Reasoner
-from helpers import reasoner
-from strategies import all_literals, clauses
+from helpers import reasoner, with_all_arguments
+from strategies import clauses
 
 
 def compare(text, l1, l2, criterion="specificity"):
@@ -173,10 +172,6 @@ def test_the_witness_of_an_argument_changes_no_comparison_on_the_paper_and_the_a
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(clauses())
 def test_the_witness_changes_no_comparison(cls):
-    try:
-        r = Reasoner(Program.from_text("\n".join(cls)))
-    except ContradictoryStrictPart:
-        assume(False)
-    for l in all_literals():
-        r.arguments(l)
+    r = with_all_arguments(cls)
+    assume(r is not None)
     _witness_agrees(r)
