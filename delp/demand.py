@@ -262,7 +262,13 @@ class DemandGrounder:
         self._index_masks: dict[Key, list[tuple[int, ...]]] = {}
         self._calls: set[Call] = set()
         self._call_masks: dict[Key, set[tuple[bool, ...]]] = {}
-        self._consumers_by_key: dict[Key, list[tuple[_Consumer, int]]] = {}
+        # consumers by body literal, for the delta joins of `_run`: (registration number, consumer, body
+        # position), those whose seed fixes no argument there by key, the others by (key, fixed positions)
+        # and the values the seed gives them
+        self._open_consumers: dict[Key, list[tuple[int, _Consumer, int]]] = {}
+        self._fixed_consumers: dict[tuple[Key, tuple[int, ...]], dict[tuple, list[tuple[int, _Consumer, int]]]] = {}
+        self._fixed_masks: dict[Key, list[tuple[int, ...]]] = {}
+        self._registered = 0
         self._consumer_ids: set = set()
         self._new_consumers: list[_Consumer] = []
         self._delta: dict[Key, list[tuple]] = {}
@@ -362,7 +368,18 @@ class DemandGrounder:
         c = _Consumer(plan, seed, forward, self._round)
         self._new_consumers.append(c)
         for i, k in enumerate(plan.keys):
-            self._consumers_by_key.setdefault(k, []).append((c, i))
+            entry = (self._registered, c, i)
+            self._registered += 1
+            fixed = c.fixed[i]
+            if fixed is None:
+                self._open_consumers.setdefault(k, []).append(entry)
+                continue
+            ps, vals = fixed
+            table = self._fixed_consumers.get((k, ps))
+            if table is None:
+                table = self._fixed_consumers[(k, ps)] = {}
+                self._fixed_masks.setdefault(k, []).append(ps)
+            table.setdefault(vals, []).append(entry)
 
     # --- F ----------------------------------------------------------------------------------------
     def _add(self, key: Key, args: tuple) -> None:
@@ -435,14 +452,25 @@ class DemandGrounder:
             old = self._round - 1  # consumers born before this are joined with the delta only
             delta_sets = {k: set(v) for k, v in delta.items()}
             delta_index: dict = {}  # (key, positions) -> values -> the delta's literals
-            # consumers seen before: joins that use at least one literal new since the last round
+            # consumers seen before: joins that use at least one literal new since the last round — only
+            # those whose seed-fixed values some new literal has (the others would find nothing), in the
+            # order they were registered
             for k, new_args in delta.items():
-                for c, pos in list(self._consumers_by_key.get(k, ())):
-                    if c.born >= old:
-                        continue
-                    fixed = c.fixed[pos]
-                    if fixed is not None and fixed[1] not in _indexed(delta_index, k, fixed[0], new_args):
-                        continue  # no new literal has the values the seed fixes there: no join
+                hits = [e for e in self._open_consumers.get(k, ()) if e[1].born < old]
+                for ps in self._fixed_masks.get(k, ()):
+                    table = self._fixed_consumers[(k, ps)]
+                    ix = _indexed(delta_index, k, ps, new_args)
+                    if len(ix) < len(table):
+                        for vals in ix:
+                            got = table.get(vals)
+                            if got:
+                                hits.extend(e for e in got if e[1].born < old)
+                    else:
+                        for vals, got in table.items():
+                            if vals in ix:
+                                hits.extend(e for e in got if e[1].born < old)
+                hits.sort()
+                for _, c, pos in hits:
                     for b in self._join(c, pos, new_args, delta_sets, delta_index):
                         self._complete(c, b)
             # new consumers: joined against all of F
