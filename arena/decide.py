@@ -201,9 +201,16 @@ class DelpEngine:
     """Adapter over ``delp.Program``/``delp.Reasoner`` (docs/api.md)."""
 
     def __init__(self, rules_dir: str | os.PathLike, criterion: str = "specificity",
-                 max_tree_nodes: int = 50_000, max_arguments: int = 200_000) -> None:
+                 max_tree_nodes: int = 50_000, max_arguments: int = 200_000, collect_stats: bool = False) -> None:
+        """``collect_stats``: sum the engine's statistics over the calls in `stats` (for benchmarks; it
+        costs a pass over each ground program)."""
         from delp import Budget, Program  # the engine, imported only when deciding
 
+        self.collect_stats = collect_stats
+        # with collect_stats: "programs" answered and "contradictory_programs" rejected, the seconds spent
+        # parsing the facts, loading, grounding and in the rest of the queries, and `Reasoner.stats`
+        # summed over the programs answered
+        self.stats: dict[str, float] = {}
         self.rules_dir = Path(rules_dir)
         self.criterion = criterion
         # count budgets only (no wall-clock limit), so that runs stay deterministic
@@ -220,24 +227,34 @@ class DelpEngine:
             if self._modelling is None:
                 raise ArenaError(f"{self.rules_dir / MODELLING_FILE} is missing (needed for modelling levels >= 1)", "--rules")
             prog = prog + self._modelling
+        t0 = time.perf_counter()
         prog = prog + Program.from_text(facts, source="<perception>")
-        from delp import ContradictoryStrictPart
-
-        from delp import BudgetExceeded
-
-        from delp import no_cyclic_gc
+        from delp import BudgetExceeded, ContradictoryStrictPart, no_cyclic_gc
 
         out: dict[str, str] = {}
         with no_cyclic_gc():  # one decision's queries in one batch: no collection between them
+            t1 = time.perf_counter()
             try:
                 reasoner = Reasoner(prog, criterion=self.criterion, budget=self.budget)
             except ContradictoryStrictPart as e:
+                if self.collect_stats:
+                    for k, v in (("contradictory_programs", 1), ("parse_seconds", t1 - t0),
+                                 ("load_seconds", time.perf_counter() - t1)):
+                        self.stats[k] = self.stats.get(k, 0) + v
                 raise InconsistentProgram(e) from None
+            t2 = time.perf_counter()
             for q in queries:
                 try:
                     out[q] = reasoner.status(q).value
                 except BudgetExceeded:
                     out[q] = "BUDGET"
+            if self.collect_stats:
+                st = self.stats
+                for k, v in (("programs", 1), ("parse_seconds", t1 - t0), ("load_seconds", t2 - t1),
+                             ("ground_seconds", reasoner.ground_seconds),
+                             ("query_seconds", time.perf_counter() - t2 - reasoner.ground_seconds),
+                             *reasoner.stats().items()):
+                    st[k] = st.get(k, 0) + v
             del reasoner  # freed here, by reference counting
         return out, str(prog)
 

@@ -17,7 +17,7 @@ import sys
 import time
 from pathlib import Path
 
-from delp.arena.decide import Decider
+from delp.arena.decide import Decider, DelpEngine, find_rules_dir
 from delp.arena.perception import Perception, Thresholds
 
 
@@ -40,24 +40,31 @@ def synthetic_perception(boxes: int, robots: int = 4, seed: int = 1) -> Percepti
     return Perception(rs, bs, tuple(sorted(facts)), tuple(dist))
 
 
-def decision_time(boxes: int, robots: int = 4, level: int = 1, seed: int = 1, max_tree_nodes: int = 10_000_000):
+def decision_time(boxes: int, robots: int = 4, level: int = 1, seed: int = 1, max_tree_nodes: int = 10_000_000,
+                  stats: bool = False):
+    """Seconds for khep1's decision, the decision, and (with ``stats``) the engine's statistics summed over
+    the programs of the decision (`DelpEngine.stats`; collecting them costs a little time)."""
     per = synthetic_perception(boxes, robots, seed)
-    decider = Decider.from_rules(max_tree_nodes=max_tree_nodes)
+    engine = DelpEngine(find_rules_dir(None, need_modelling=True), max_tree_nodes=max_tree_nodes, collect_stats=stats)
+    decider = Decider(engine)
     t = time.perf_counter()
     d = decider.decide(per, per.robots[0], level)
-    return time.perf_counter() - t, d
+    return time.perf_counter() - t, d, engine.stats
 
 
-def _in_fresh_process(n: int, level: int, budget: int) -> tuple[float, int, str | None]:
-    """One decision in a new interpreter, so that no earlier benchmark's heap or caches weigh on it."""
+def _in_fresh_process(n: int, level: int, budget: int, stats: bool = False) -> tuple[float, int, str | None, float, dict]:
+    """One decision in a new interpreter, so that no earlier benchmark's heap or caches weigh on it: its
+    seconds, queries over budget, chosen box, the interpreter's peak resident memory (MiB) and the
+    engine's statistics (with ``stats``)."""
     code = (
-        "import json, sys; sys.path.insert(0, %r); import arena_decision as a; "
-        "s, d = a.decision_time(%d, level=%d, max_tree_nodes=%d); "
-        "print(json.dumps([s, sum(1 for _, x in d.answers if x == 'BUDGET'), d.chosen]))"
-    ) % (str(Path(__file__).resolve().parent), n, level, budget)
+        "import json, resource, sys; sys.path.insert(0, %r); import arena_decision as a; "
+        "s, d, st = a.decision_time(%d, level=%d, max_tree_nodes=%d, stats=%r); "
+        "rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024; "
+        "print(json.dumps([s, sum(1 for _, x in d.answers if x == 'BUDGET'), d.chosen, rss, st]))"
+    ) % (str(Path(__file__).resolve().parent), n, level, budget, stats)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    s, over, chosen = json.loads(out.strip().splitlines()[-1])
-    return s, over, chosen
+    s, over, chosen, rss, st = json.loads(out.strip().splitlines()[-1])
+    return s, over, chosen, rss, st
 
 
 def report(cases=((16, 0), (32, 0), (64, 0), (128, 0), (8, 1), (16, 1), (32, 1), (64, 1), (128, 1)), budget: int = 2_000_000,
@@ -70,18 +77,35 @@ def report(cases=((16, 0), (32, 0), (64, 0), (128, 0), (8, 1), (16, 1), (32, 1),
         f"Tree-node budget {budget:,} per query; *over budget* counts the queries that exceeded it "
         "(recorded as BUDGET by the arena, never answered; docs/semantics.md, *Alike defeaters, and certificates*, "
         "shows the trees that exceeded it before certificates). Each decision runs in a fresh interpreter, "
-        f"{repeat} times: *seconds* is the median.",
+        f"{repeat} times: *seconds* is the median, *peak RSS* the largest resident memory of those interpreters "
+        "(the interpreter and its imports included). The other columns come from one more run that collects "
+        "the engine's statistics (`DelpEngine(collect_stats=True)`), summed over the decision's programs: "
+        "*programs* answered (and rejected as contradictory: the arena then drops a modelled box, "
+        "arena/decide.py); the seconds spent parsing their facts, loading (the check that Π is "
+        "non-contradictory), grounding on demand, and in the rest of the queries; the `choose` statuses "
+        "*searched* and *read off* by symmetry (`Reasoner.status`); ground rules, arguments built, tree nodes "
+        "visited and specificity comparisons.",
         "",
-        "| boxes | level | seconds | over budget | chosen |",
-        "|---|---|---|---|---|",
+        "| boxes | level | seconds | programs | parse | load | ground | queries | searched | read off | ground rules "
+        "| arguments | nodes | cmp | peak RSS MiB | over budget | chosen |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     times: dict[int, list[tuple[int, float]]] = {}
     for n, lv in cases:
         runs = [_in_fresh_process(n, lv, budget) for _ in range(repeat)]
-        assert len({(o, c) for _, o, c in runs}) == 1, runs  # the decision itself is deterministic
-        _, over, chosen = runs[0]
-        s = statistics.median(t for t, _, _ in runs)
-        out.append(f"| {n} | {lv} | {s:.2f} | {over} | {chosen} |")
+        *_, st = stats_run = _in_fresh_process(n, lv, budget, stats=True)
+        # the decision itself is deterministic
+        assert len({(r[1], r[2]) for r in runs + [stats_run]}) == 1, runs + [stats_run]
+        _, over, chosen, _, _ = runs[0]
+        s = statistics.median(r[0] for r in runs)
+        rss = max(r[3] for r in runs)
+        progs = f"{st['programs']}" + (f" (+{st['contradictory_programs']})" if st.get("contradictory_programs") else "")
+        out.append(
+            f"| {n} | {lv} | {s:.2f} | {progs} | {st['parse_seconds']:.2f} | {st['load_seconds']:.2f} "
+            f"| {st['ground_seconds']:.2f} | {st['query_seconds']:.2f} | {st['queries_searched']} "
+            f"| {st['statuses_by_symmetry']} | {st['ground_rules']:,} | {st['arguments_built']:,} "
+            f"| {st['tree_nodes']:,} | {st['comparisons']:,} | {rss:.0f} | {over} | {chosen} |"
+        )
         if not over:
             times.setdefault(lv, []).append((n, s))
     import families

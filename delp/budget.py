@@ -30,7 +30,8 @@ class Meter:
     budget: Budget
     arguments: int = 0
     candidates: int = 0
-    tree_nodes: int = 0
+    tree_nodes: int = 0  # in the current (or last) query
+    tree_nodes_total: int = 0  # over all queries
     comparisons: int = 0
     deadline: float = field(default=float("inf"))
 
@@ -59,6 +60,7 @@ class Meter:
 
     def add_tree_node(self) -> None:
         self.tree_nodes += 1
+        self.tree_nodes_total += 1
         if self.tree_nodes > self.budget.max_tree_nodes:
             raise BudgetExceeded("dialectical-tree nodes per query", self.budget.max_tree_nodes, "raise --max-tree-nodes")
         if self.tree_nodes & 255 == 0:

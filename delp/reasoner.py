@@ -170,6 +170,7 @@ class Reasoner:
         if not explain and not keep_trees:
             got = self._plain.get((lit, full))
             if got is not None:
+                self.meter.tree_nodes = 0  # this query visited no node
                 return got
         self.meter.start_query()
         try:
@@ -416,6 +417,11 @@ class Reasoner:
 
     # --- statistics -----------------------------------------------------------------------------
     def stats(self) -> dict[str, int]:
+        """Counts so far: the ground program (``ground_rules`` and its parts, ``facts``,
+        ``literals_derivable``, ``strict_closure``, ``constants``), the work done (``arguments_built``,
+        ``candidate_sets``, ``comparisons``, ``tree_nodes`` visited over all queries), and how statuses were
+        found (``queries_searched`` by a search; ``statuses_by_symmetry`` read off through a symmetry by
+        `status`; ``twin_roots`` marked defeated through one)."""
         gp = self.gp
         return {
             "ground_rules": len(gp.rules),
@@ -428,6 +434,10 @@ class Reasoner:
             "arguments_built": len(self.args.all),
             "candidate_sets": self.meter.candidates,
             "comparisons": self.meter.comparisons,
+            "tree_nodes": self.meter.tree_nodes_total,
+            "queries_searched": sum(len(v) for v in self._searched.values()),
+            "statuses_by_symmetry": self.symmetric_answers,
+            "twin_roots": self.twin_roots,
         }
 
 

@@ -81,3 +81,24 @@ def test_a_dropped_reasoner_is_freed_by_reference_counting(grounding):
     finally:
         if was:
             gc.enable()
+
+
+def test_statistics_count_tree_nodes_over_all_queries_and_how_statuses_were_found():
+    # example2 (four boxes): each query's nodes are in meter.tree_nodes while it runs; stats() sums them
+    # over the queries.  A memoized plain answer visits no node.
+    r = Reasoner(Program.from_files([str(PROGRAMS / "paper" / "example2.delp")]))
+    per_query = []
+    for q in ("choose(box1)", "choose(box2)", "choose(box3)"):
+        r.query(q)
+        per_query.append(r.meter.tree_nodes)
+    assert all(n > 0 for n in per_query)
+    assert r.stats()["tree_nodes"] == sum(per_query)
+    r.query("choose(box1)")  # answered from the memo
+    assert r.meter.tree_nodes == 0 and r.stats()["tree_nodes"] == sum(per_query)
+    # status(): a status is searched, read off the complement's, or read off through a symmetry.  q(a) is
+    # searched and ~q(a) read off it; q(b) is searched (r(a) holds, r(b) does not: swapping a and b moves
+    # a fact the reasoning read); q(c) is read off q(b) through the swap of b and c.
+    s = Reasoner(Program.from_text("p(a). p(b). p(c). r(a). q(X) -< p(X). ~q(X) -< p(X), r(X).\n"))
+    assert [s.status(q).value for q in ("q(a)", "~q(a)", "q(b)", "q(c)")] == ["NO", "YES", "YES", "YES"]
+    st = s.stats()
+    assert (st["queries_searched"], st["statuses_by_symmetry"]) == (2, 1)

@@ -216,3 +216,22 @@ def test_engine_a_contradictory_program_is_an_arena_error_that_explains_it(tmp_p
         Decider.from_rules(tmp_path).decide(frame("fig1a"), "khep1", 0)
     assert isinstance(e.value, ArenaError)
     assert "contradictory" in str(e.value) and "~heavy(" in str(e.value)
+
+
+def test_engine_statistics_are_summed_over_the_programs_of_a_decision():
+    # example 3 at level 1: khep1's decision runs khep2's level-0 program and its own level-1 program,
+    # so the statistics count two programs, and every choose query of each program is either searched
+    # or read off by symmetry (3 boxes per program)
+    from delp.arena.decide import DelpEngine
+
+    plain = Decider.from_rules()
+    engine = DelpEngine(find_rules_dir(need_modelling=True), collect_stats=True)
+    counted = Decider(engine)
+    p = frame("fig1c")
+    assert counted.decide(p, "khep1", 1).answers == plain.decide(p, "khep1", 1).answers  # stats change nothing
+    st = engine.stats
+    assert st["programs"] == counted.engine_calls == 2
+    assert st["queries_searched"] + st["statuses_by_symmetry"] == 2 * len(p.boxes)
+    assert st["ground_rules"] > 0 and st["arguments_built"] > 0 and st["tree_nodes"] > 0
+    assert min(st[k] for k in ("parse_seconds", "load_seconds", "ground_seconds", "query_seconds")) >= 0
+    assert plain.engine.stats == {}  # collected only when asked for
