@@ -52,14 +52,31 @@ def decision_time(boxes: int, robots: int = 4, level: int = 1, seed: int = 1, ma
     return time.perf_counter() - t, d, engine.stats
 
 
+def peak_rss_mib() -> float:
+    """This process's peak resident memory in MiB: VmHWM where /proc has it (Linux), else ru_maxrss —
+    which Linux carries over from the parent across fork and exec, so that a child of a large benchmark
+    process would report the parent's peak."""
+    try:
+        with open("/proc/self/status") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024
+    except OSError:
+        pass
+    import resource
+
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return rss / (1024 * 1024) if sys.platform == "darwin" else rss / 1024  # bytes on macOS, KiB elsewhere
+
+
 def _in_fresh_process(n: int, level: int, budget: int, stats: bool = False) -> tuple[float, int, str | None, float, dict]:
     """One decision in a new interpreter, so that no earlier benchmark's heap or caches weigh on it: its
     seconds, queries over budget, chosen box, the interpreter's peak resident memory (MiB) and the
     engine's statistics (with ``stats``)."""
     code = (
-        "import json, resource, sys; sys.path.insert(0, %r); import arena_decision as a; "
+        "import json, sys; sys.path.insert(0, %r); import arena_decision as a; "
         "s, d, st = a.decision_time(%d, level=%d, max_tree_nodes=%d, stats=%r); "
-        "rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024; "
+        "rss = a.peak_rss_mib(); "
         "print(json.dumps([s, sum(1 for _, x in d.answers if x == 'BUDGET'), d.chosen, rss, st]))"
     ) % (str(Path(__file__).resolve().parent), n, level, budget, stats)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
