@@ -58,6 +58,7 @@ from . import present
 from .main import CRITERIA, budget_options, collect_not_defeaters, fact_labels, make_budget, make_console
 
 HISTORY_ENV = "DELP_HISTORY_FILE"
+HISTORY_LIMIT = 10_000  # entries kept in the history file: older ones are dropped when a session starts
 PROMPT = "?- "
 
 
@@ -846,6 +847,30 @@ def history_path() -> Path | None:
     return platformdirs.user_state_path("delp", appauthor=False) / "repl_history"
 
 
+def trim_history(path: Path, limit: int = HISTORY_LIMIT) -> int:
+    """Keep the newest ``limit`` entries of a prompt_toolkit history file (an entry is a ``#`` timestamp
+    line and its ``+`` lines), so that the file does not grow without bound; the file is replaced
+    atomically, and left alone when it holds no more than ``limit``.  Returns the entries dropped."""
+    try:
+        data = path.read_bytes()
+    except OSError:
+        return 0
+    starts = [0] if data.startswith(b"#") else []
+    i = data.find(b"\n#")
+    while i != -1:
+        starts.append(i + 1)
+        i = data.find(b"\n#", i + 1)
+    if len(starts) <= limit:
+        return 0
+    tmp = path.with_name(path.name + ".tmp")
+    try:
+        tmp.write_bytes(b"\n" + data[starts[-limit]:])
+        os.replace(tmp, path)
+    except OSError:
+        return 0
+    return len(starts) - limit
+
+
 def _vocabulary(program: Program) -> tuple[dict[str, set[int]], list[str]]:
     preds: dict[str, set[int]] = {}
     consts: dict[str, None] = {}
@@ -1060,6 +1085,7 @@ def make_prompt_session(session: Session):
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
             path.touch(exist_ok=True)
+            trim_history(path)
             history = FileHistory(str(path))
         except OSError as e:
             session.note(f"(history is not saved: cannot write {path}: {e.strerror or e})")

@@ -462,6 +462,23 @@ def test_history_lives_in_the_state_directory_not_the_cwd(monkeypatch, tmp_path)
     assert repl.history_path() is None
 
 
+
+def test_the_history_file_keeps_the_newest_entries_only(tmp_path):
+    # prompt_toolkit appends every input to the file; a session start trims it to the newest entries
+    # (multi-line entries stay whole, and a line starting with # inside an entry is not a boundary)
+    from prompt_toolkit.history import FileHistory
+
+    path = tmp_path / "h"
+    h = FileHistory(str(path))
+    entries = [f"choose(box{i})." if i % 3 else f"p(a) -<\n# {i}\n  q(a)." for i in range(30)]
+    for e in entries:
+        h.store_string(e)
+    assert repl.trim_history(path, limit=10) == 20
+    assert list(reversed(list(FileHistory(str(path)).load_history_strings()))) == entries[-10:]
+    assert repl.trim_history(path, limit=10) == 0  # within the limit: left alone
+    assert repl.trim_history(tmp_path / "missing", limit=10) == 0
+
+
 # --- piped mode (no terminal) -----------------------------------------------------------------------
 def test_piped_prints_plain_answers_only():
     r = piped("choose(box2).\n", EXAMPLE2)
