@@ -208,8 +208,8 @@ class DelpEngine:
 
         self.collect_stats = collect_stats
         # with collect_stats: "programs" answered and "contradictory_programs" rejected, the seconds spent
-        # parsing the facts, loading, grounding and in the rest of the queries, and `Reasoner.stats`
-        # summed over the programs answered
+        # parsing the facts, loading, grounding, in the rest of the queries and freeing the reasoner, and
+        # `Reasoner.stats` summed over the programs answered
         self.stats: dict[str, float] = {}
         self.rules_dir = Path(rules_dir)
         self.criterion = criterion
@@ -255,7 +255,10 @@ class DelpEngine:
                              ("query_seconds", time.perf_counter() - t2 - reasoner.ground_seconds),
                              *reasoner.stats().items()):
                     st[k] = st.get(k, 0) + v
+            t3 = time.perf_counter()
             del reasoner  # freed here, by reference counting
+            if self.collect_stats:
+                self.stats["free_seconds"] = self.stats.get("free_seconds", 0) + time.perf_counter() - t3
         return out, str(prog)
 
 

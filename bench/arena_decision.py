@@ -99,13 +99,14 @@ def report(cases=((16, 0), (32, 0), (64, 0), (128, 0), (8, 1), (16, 1), (32, 1),
         "the engine's statistics (`DelpEngine(collect_stats=True)`), summed over the decision's programs: "
         "*programs* answered (and rejected as contradictory: the arena then drops a modelled box, "
         "arena/decide.py); the seconds spent parsing their facts, loading (the check that Π is "
-        "non-contradictory), grounding on demand, and in the rest of the queries; the `choose` statuses "
+        "non-contradictory), grounding on demand, in the rest of the queries, and freeing the reasoner (by "
+        "reference counting); the `choose` statuses "
         "*searched* and *read off* by symmetry (`Reasoner.status`); ground rules, arguments built, tree nodes "
         "visited and specificity comparisons.",
         "",
-        "| boxes | level | seconds | programs | parse | load | ground | queries | searched | read off | ground rules "
+        "| boxes | level | seconds | programs | parse | load | ground | queries | free | searched | read off | ground rules "
         "| arguments | nodes | cmp | peak RSS MiB | over budget | chosen |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     times: dict[int, list[tuple[int, float]]] = {}
     for n, lv in cases:
@@ -119,7 +120,7 @@ def report(cases=((16, 0), (32, 0), (64, 0), (128, 0), (8, 1), (16, 1), (32, 1),
         progs = f"{st['programs']}" + (f" (+{st['contradictory_programs']})" if st.get("contradictory_programs") else "")
         out.append(
             f"| {n} | {lv} | {s:.2f} | {progs} | {st['parse_seconds']:.2f} | {st['load_seconds']:.2f} "
-            f"| {st['ground_seconds']:.2f} | {st['query_seconds']:.2f} | {st['queries_searched']} "
+            f"| {st['ground_seconds']:.2f} | {st['query_seconds']:.2f} | {st['free_seconds']:.2f} | {st['queries_searched']} "
             f"| {st['statuses_by_symmetry']} | {st['ground_rules']:,} | {st['arguments_built']:,} "
             f"| {st['tree_nodes']:,} | {st['comparisons']:,} | {rss:.0f} | {over} | {chosen} |"
         )

@@ -233,5 +233,5 @@ def test_engine_statistics_are_summed_over_the_programs_of_a_decision():
     assert st["programs"] == counted.engine_calls == 2
     assert st["queries_searched"] + st["statuses_by_symmetry"] == 2 * len(p.boxes)
     assert st["ground_rules"] > 0 and st["arguments_built"] > 0 and st["tree_nodes"] > 0
-    assert min(st[k] for k in ("parse_seconds", "load_seconds", "ground_seconds", "query_seconds")) >= 0
+    assert min(st[k] for k in ("parse_seconds", "load_seconds", "ground_seconds", "query_seconds", "free_seconds")) >= 0
     assert plain.engine.stats == {}  # collected only when asked for
