@@ -109,6 +109,7 @@ def report(cases=((16, 0), (32, 0), (64, 0), (128, 0), (8, 1), (16, 1), (32, 1),
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     times: dict[int, list[tuple[int, float]]] = {}
+    counts: dict[int, list[tuple[int, dict]]] = {}
     for n, lv in cases:
         runs = [_in_fresh_process(n, lv, budget) for _ in range(repeat)]
         *_, st = stats_run = _in_fresh_process(n, lv, budget, stats=True)
@@ -126,6 +127,7 @@ def report(cases=((16, 0), (32, 0), (64, 0), (128, 0), (8, 1), (16, 1), (32, 1),
         )
         if not over:
             times.setdefault(lv, []).append((n, s))
+            counts.setdefault(lv, []).append((n, st))
     import families
 
     out.append("")
@@ -133,6 +135,34 @@ def report(cases=((16, 0), (32, 0), (64, 0), (128, 0), (8, 1), (16, 1), (32, 1),
         if len(pts) >= 2:
             k = families.exponent([n for n, _ in pts], [s for _, s in pts])
             out.append(f"- level {lv}: time ≈ c·boxes^{k:.2f} over {', '.join(str(n) for n, _ in pts)} boxes")
+    out += [
+        "",
+        "How the work grows (from the statistics above). In each program a `choose` query is searched only "
+        "for a box that no symmetry maps onto a box searched before (docs/semantics.md, *Symmetry*): boxes "
+        "alike in size, in being near, far or neither from the store and from the deciding robot, and at "
+        "level 1 in being another robot's modelled choice, are searched once. Each searched query's cone "
+        "and trees range over every other box. *per program* divides by the programs answered, *per "
+        "searched query* by the statuses searched; *k* is the exponent fitted against the number of boxes.",
+        "",
+        "| level | boxes | searched per program | ground rules per searched query | arguments per searched query "
+        "| comparisons per searched query |",
+        "|---|---|---|---|---|---|",
+    ]
+    for lv, pts in sorted(counts.items()):
+        for n, st in pts:
+            q = max(st["queries_searched"], 1)
+            out.append(
+                f"| {lv} | {n} | {st['queries_searched'] / st['programs']:.1f} | {st['ground_rules'] / q:.0f} "
+                f"| {st['arguments_built'] / q:.0f} | {st['comparisons'] / q:.0f} |"
+            )
+        if len(pts) >= 2:
+            ns = [n for n, _ in pts]
+
+            def k(key: str) -> str:
+                return f"{families.exponent(ns, [st[key] / max(st['queries_searched'], 1) for _, st in pts]):.2f}"
+
+            ks = families.exponent(ns, [st["queries_searched"] / st["programs"] for _, st in pts])
+            out.append(f"| {lv} | *k* | {ks:.2f} | {k('ground_rules')} | {k('arguments_built')} | {k('comparisons')} |")
     return out + [""]
 
 
