@@ -26,6 +26,7 @@ class Conflicts:
         self._ancestors: dict[int, frozenset[int]] = {}
         self._disagreeing: dict[int, tuple[int, ...]] = {}
         self._attackers: dict[int, tuple[tuple[Arg, Arg], ...]] = {}
+        self._grouped: dict[int, tuple[tuple[Arg, tuple[Arg, ...]], ...]] = {}
 
     def disagree(self, h1: int, h2: int) -> bool:
         key = (h1, h2) if h1 <= h2 else (h2, h1)
@@ -87,7 +88,31 @@ class Conflicts:
         got = self._attackers.get(target.id)
         if got is not None:
             return got
-        out: list[tuple[Arg, Arg]] = []
+        got = self._attackers[target.id] = tuple(
+            (attacker, sub) for attackers, subs in self._at_each(target) for attacker in attackers for sub in subs
+        )
+        return got
+
+    def grouped(self, target: Arg) -> tuple[tuple[Arg, tuple[Arg, ...]], ...]:
+        """`counter_arguments` by attacker: (attacker, its sub-arguments of ``target`` in the pairs' order),
+        the attackers in the order of their first pair — without building the pairs."""
+        got = self._grouped.get(target.id)
+        if got is not None:
+            return got
+        groups: dict[int, tuple[Arg, list[Arg]]] = {}
+        for attackers, subs in self._at_each(target):
+            for attacker in attackers:
+                g = groups.get(attacker.id)
+                if g is None:
+                    groups[attacker.id] = (attacker, list(subs))
+                else:
+                    g[1].extend(subs)
+        got = self._grouped[target.id] = tuple((a, tuple(subs)) for a, subs in groups.values())
+        return got
+
+    def _at_each(self, target: Arg):
+        """For each literal h of ``target``'s closure in canonical order and each literal x that disagrees
+        with h and has arguments: (the arguments for x, the sub-arguments of ``target`` at h)."""
         for h in self.gp.sorted_literals(target.derived):
             against = self.disagreeing(h)
             if not against:
@@ -99,9 +124,4 @@ class Conflicts:
                     continue
                 if subs is None:
                     subs = self.args.sub_arguments(target, h)
-                for attacker in attackers:
-                    for sub in subs:
-                        out.append((attacker, sub))
-        got = tuple(out)
-        self._attackers[target.id] = got
-        return got
+                yield attackers, subs

@@ -586,14 +586,7 @@ class Dialectic:
             return got
         got = self._lazy.get(target.id)
         if got is None:
-            groups: dict[int, tuple[Arg, list[Arg]]] = {}
-            for attacker, sub in self.conflicts.counter_arguments(target):
-                g = groups.get(attacker.id)
-                if g is None:
-                    groups[attacker.id] = (attacker, [sub])
-                else:
-                    g[1].append(sub)
-            order = sorted(groups.values(), key=lambda g: self._n_attackers(g[0]))  # stable: ties canonical
+            order = sorted(self.conflicts.grouped(target), key=lambda g: self._n_attackers(g[0]))  # stable: ties canonical
             got = self._lazy[target.id] = _Lazy(order, _classify, self.criterion.better)
         return got
 

@@ -42,7 +42,13 @@ def test_counter_argument_at_a_strictly_derived_sub_conclusion():
 
 def _attackers_agree(r) -> None:
     for t in list(r.args.all):
-        assert r.conflicts.attackers(t) == {x.id for x, _ in r.conflicts.counter_arguments(t)}
+        pairs = r.conflicts.counter_arguments(t)
+        assert r.conflicts.attackers(t) == {x.id for x, _ in pairs}
+        # `grouped` (what the search classifies) is the pairs grouped by attacker, in first-pair order
+        by_attacker: dict = {}
+        for x, sub in pairs:
+            by_attacker.setdefault(x, []).append(sub)
+        assert r.conflicts.grouped(t) == tuple((x, tuple(subs)) for x, subs in by_attacker.items())
 
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
