@@ -45,9 +45,12 @@ class LazyGroup(click.Group):
 
 
 def budget_options(f):
-    f = click.option("--max-seconds", type=float, default=60.0, show_default=True, help="Wall-clock budget per query.")(f)
-    f = click.option("--max-tree-nodes", type=int, default=1_000_000, show_default=True, help="Dialectical-tree nodes per query.")(f)
-    f = click.option("--max-arguments", type=int, default=200_000, show_default=True, help="Arguments built in all.")(f)
+    f = click.option("--max-seconds", type=click.FloatRange(min=0, min_open=True), default=60.0, show_default=True,
+                     help="Wall-clock budget per query ('inf': none).")(f)
+    f = click.option("--max-tree-nodes", type=click.IntRange(min=1), default=1_000_000, show_default=True,
+                     help="Dialectical-tree nodes per query.")(f)
+    f = click.option("--max-arguments", type=click.IntRange(min=1), default=200_000, show_default=True,
+                     help="Arguments built in all.")(f)
     return f
 
 

@@ -8,6 +8,8 @@ import shutil
 import subprocess
 import sys
 
+import pytest
+
 from click.testing import CliRunner
 
 from delp.cli.main import cli
@@ -93,6 +95,19 @@ def test_budget_exceeded_exit_3():
     r = run("query", EX2, "choose(box1)", "--max-tree-nodes", "2")
     assert r.exit_code == 3
     assert "budget exceeded" in r.output
+
+
+@pytest.mark.parametrize("option, value", [("--max-seconds", "-1"), ("--max-seconds", "0"), ("--max-tree-nodes", "0"), ("--max-arguments", "-5")])
+def test_a_budget_that_is_not_positive_is_a_usage_error(option, value):
+    # a limit of zero or less would make every query fail with "budget exceeded" (exit 3), as if the
+    # program were too hard: it is the option that is wrong (exit 2, click's message names it)
+    r = run("query", EX2, "choose(box1)", option, value)
+    assert r.exit_code == 2 and option in r.output and "range" in r.output
+
+
+def test_no_time_limit_with_inf():
+    r = run("query", EX2, "choose(box2)", "--max-seconds", "inf")
+    assert r.exit_code == 0 and "choose(box2): YES" in r.output
 
 
 def _delp() -> list[str]:
