@@ -134,6 +134,9 @@ class ArgumentBase:
         got = self._args.get(lit)
         if got is not None:
             return got
+        if lit not in self.gp.derivable:  # no rule has it as head and it is no fact: no argument
+            self._args[lit] = ()
+            return ()
         fam = solve(
             lit,
             self._rules,
