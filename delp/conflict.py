@@ -66,7 +66,7 @@ class Conflicts:
                 continue
             if not self.closure.is_consistent(self.closure.extend((x,))):
                 continue
-            if self.disagree(h, x):
+            if x == comp[h] or self.disagree(h, x):  # a complementary pair disagrees with no closure to compute
                 out.append(x)
         got = tuple(out)
         self._disagreeing[h] = got
