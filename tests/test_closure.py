@@ -55,7 +55,7 @@ def test_contradictory_strict_part_is_reported_with_derivations():
 
 
 # --- goal-directed derivation (Closure.derives) -------------------------------------------------------
-from hypothesis import assume, given, settings, strategies as st
+from hypothesis import HealthCheck, assume, given, settings, strategies as st
 
 ATOMS = "abcd"
 
@@ -80,8 +80,8 @@ def strict_programs(draw):
 
 
 @settings(max_examples=150, deadline=None)
-@given(strict_programs(), st.booleans(), st.booleans())
-def test_derives_agrees_with_the_closure(case, with_facts, with_drules):
+@given(strict_programs(), st.booleans(), st.booleans(), st.data())
+def test_derives_agrees_with_the_closure(case, with_facts, with_drules, data):
     """`derives(goal, lits, drules, relevant)` is `goal in base ∪ extend(lits, drules)`, whenever
     ``relevant`` holds every literal from which the rules may lead to the goal (here: every literal, and
     the backward closure over the strict and the given rules)."""
@@ -89,7 +89,9 @@ def test_derives_agrees_with_the_closure(case, with_facts, with_drules):
     gp = ground(Program.from_text(text))
     c = Closure(gp, None if with_facts else ())
     ids = {str(gp.lit(i)): i for i in range(len(gp.literals))}
-    assume(goal in ids)
+    assume(ids)
+    if goal not in ids:  # a head whose rules never fire is not in the ground program: take one that is
+        goal = data.draw(st.sampled_from(sorted(ids)))
     g = ids[goal]
     lits = [ids[x] for x in extra if x in ids]
     drules = [r.id for r in gp.rules if r.is_defeasible] if with_drules else []
@@ -125,7 +127,9 @@ def test_derives_chains_through_rules_with_several_premises_and_stops_at_the_goa
 
 
 # --- incremental concordance (Closure.consistent_union) ----------------------------------------------
-@settings(max_examples=200, deadline=None)
+# the assumptions below keep the programs and rule sets the law is about; most draws meet them, but some
+# seeds start with a run of rejected ones
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
 @given(strict_programs(), st.data())
 def test_consistent_union_agrees_with_the_closure_of_the_union(case, data):
     """For two sets of defeasible rules S and A that each fire from Π (as the rules of a line's side and

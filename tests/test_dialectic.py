@@ -137,7 +137,7 @@ def test_a_certificate_settles_alike_defeaters_without_the_exponential_tree():
         r.query("c", explain=True)
 
 
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(clauses())
 def test_answers_with_certificates_everywhere_equal_full_tree_answers(cls):
     # with the thresholds at 0, every node where the search would branch tries a certificate first
