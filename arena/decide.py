@@ -237,10 +237,7 @@ class DelpEngine:
             try:
                 reasoner = Reasoner(prog, criterion=self.criterion, budget=self.budget)
             except ContradictoryStrictPart as e:
-                if self.collect_stats:
-                    for k, v in (("contradictory_programs", 1), ("parse_seconds", t1 - t0),
-                                 ("load_seconds", time.perf_counter() - t1)):
-                        self.stats[k] = self.stats.get(k, 0) + v
+                self._count(contradictory_programs=1, parse_seconds=t1 - t0, load_seconds=time.perf_counter() - t1)
                 raise InconsistentProgram(e) from None
             t2 = time.perf_counter()
             for q in queries:
@@ -249,17 +246,19 @@ class DelpEngine:
                 except BudgetExceeded:
                     out[q] = "BUDGET"
             if self.collect_stats:
-                st = self.stats
-                for k, v in (("programs", 1), ("parse_seconds", t1 - t0), ("load_seconds", t2 - t1),
-                             ("ground_seconds", reasoner.ground_seconds),
-                             ("query_seconds", time.perf_counter() - t2 - reasoner.ground_seconds),
-                             *reasoner.stats().items()):
-                    st[k] = st.get(k, 0) + v
+                self._count(programs=1, parse_seconds=t1 - t0, load_seconds=t2 - t1,
+                            ground_seconds=reasoner.ground_seconds,
+                            query_seconds=time.perf_counter() - t2 - reasoner.ground_seconds, **reasoner.stats())
             t3 = time.perf_counter()
             del reasoner  # freed here, by reference counting
-            if self.collect_stats:
-                self.stats["free_seconds"] = self.stats.get("free_seconds", 0) + time.perf_counter() - t3
+            self._count(free_seconds=time.perf_counter() - t3)
         return out, str(prog)
+
+    def _count(self, **amounts: float) -> None:
+        """Add to `stats` (with ``collect_stats`` only)."""
+        if self.collect_stats:
+            for k, v in amounts.items():
+                self.stats[k] = self.stats.get(k, 0) + v
 
 
 @dataclass
