@@ -18,7 +18,9 @@ comparisons behind the attackers it never reaches are not made; below a blocking
 proper defeaters; before descending below a node it looks one move ahead for a defeater with no acceptable
 reply (`_look`).  Subtrees are shared between lines in the same state (see `tree`).  For answers that keep
 no trees, a node may also be marked U by a certificate — a reply strategy checked in polynomial time
-(`_certificate`) — where its tree would hold one subtree per subset of alike defeaters.
+(`_certificate`) — where its tree would hold one subtree per subset of alike defeaters; and a node passes
+over the defeaters that a symmetry fixing the query and the line maps from one it took before (`_orbit`,
+`delp.symmetry`, *Within one tree*): their subtrees are images of that one's, with its mark.
 """
 
 from __future__ import annotations
@@ -206,6 +208,9 @@ class Dialectic:
         self._concordant_with: dict[tuple[frozenset[int], int], bool] = {}  # (rule sets of a side, argument)
         self._side_closure: dict[frozenset[int], frozenset[int]] = {}  # rule sets of a side -> its closure
         self._cert_fails: dict[int, int] = {}  # argument -> certificates that failed for it
+        # the `Twins` of the plain query being answered (set by the reasoner; None otherwise): orbits of
+        # defeaters under the symmetries that fix the query and the line (`_orbit`, `_Lazy.grow`)
+        self.twins = None
 
     # --- defeat ---------------------------------------------------------------------------------
     def defeaters(self, target: Arg) -> tuple[Defeat, ...]:
@@ -300,13 +305,16 @@ class Dialectic:
             return hit
         meter.add_tree_node()
         top = Node(root, None)
+        twins = self.twins if certify else None  # orbits of defeaters (`_orbit`): plain queries only
         # frame: node, line (args), kinds, supporting rules, interfering rules, defeat sequence, cursor, key,
-        # whether the node has looked ahead (`_look`)
-        stack: list[list] = [[top, [root], [None], root.rules, frozenset(), self._sequence(root, full), 0, root_key, False]]
+        # whether the node has looked ahead (`_look`), the constants of the query and the line (with
+        # ``twins``), the orbit keys of the defeaters taken at this node
+        fixed = twins.fixed | twins.constants(root) if twins is not None else None
+        stack: list[list] = [[top, [root], [None], root.rules, frozenset(), self._sequence(root, full), 0, root_key, False, fixed, set()]]
         top.defeats = _done(stack[0][5])
         while stack:
             frame = stack[-1]
-            node, line, kinds, supp, interf, seq, cursor, key, looked = frame
+            node, line, kinds, supp, interf, seq, cursor, key, looked, fixed, taken = frame
             if not full and not looked:
                 frame[8] = True
                 if self._look(frame):
@@ -337,6 +345,8 @@ class Dialectic:
                 stack.pop()
                 continue
             frame[6] = at + 1
+            if twins is not None and self._orbit(twins, d, fixed, taken):
+                continue
             why = self._acceptable(d, line, kinds, supp, interf, key)
             if why is not None:
                 node.refused.append((at, d, why))
@@ -352,8 +362,26 @@ class Dialectic:
             cseq = self._sequence(d.attacker, full, certify and d.kind is DefeatKind.BLOCKING)
             child = Node(d.attacker, d, defeats=_done(cseq))
             node.children.append(child)
-            stack.append([child, line + [d.attacker], kinds + [d.kind], nsupp, ninterf, cseq, 0, ckey, False])
+            cfixed = fixed | twins.constants(d.attacker) if twins is not None else None
+            stack.append([child, line + [d.attacker], kinds + [d.kind], nsupp, ninterf, cseq, 0, ckey, False, cfixed, set()])
         return top
+
+    @staticmethod
+    def _orbit(twins, d: Defeat, fixed: frozenset, taken: set) -> bool:
+        """Is defeater ``d`` of a node the image of one taken before at that node, under a checked symmetry
+        that fixes the query and every argument of the line (the constants ``fixed``)?  Such a σ maps the
+        subtree below the earlier one onto the subtree below ``d`` — the line is fixed, so acceptability,
+        concordance and every later comparison are mapped too — and both have the same mark: if the
+        earlier one was refused or marked D, so is ``d``, and if it was U the node is settled already.
+        Otherwise ``d``'s orbit is recorded in ``taken`` and False is returned."""
+        k = twins.orbit_key(d.attacker, fixed)
+        if type(k) is int:  # d alone in its orbit
+            return False
+        if k in taken:
+            twins.orbit_skips += 1
+            return True
+        taken.add(k)
+        return False
 
     def _look(self, frame: list) -> bool:
         """Look one move ahead before searching below a node (pruned trees only): a defeater that may
@@ -368,9 +396,11 @@ class Dialectic:
         mutually blocking (52)/(53) and (98)/(99) arguments) is refuted only after whole subtrees below
         its first defeaters have been explored, although a later defeater may have no reply at all; the
         look-ahead finds that one first.  Marks do not depend on the order of exploration."""
-        node, line, kinds, supp, interf, seq, cursor, key, _ = frame
+        node, line, kinds, supp, interf, seq, cursor, key, _, fixed, _ = frame
         after_blocking = kinds[-1] is DefeatKind.BLOCKING
         memo = self._subtrees
+        twins = self.twins if fixed is not None else None
+        taken: set = set()  # orbits looked at (`_orbit`): each settles its other members as it did itself
         refused: list[tuple[int, Defeat, Rejection]] = []
         skipped = False
         certify = key[0] == "certify"
@@ -381,6 +411,9 @@ class Dialectic:
             if d is None:
                 break
             cursor = at + 1
+            if twins is not None and self._orbit(twins, d, fixed, taken):
+                skipped = True
+                continue
             why = self._acceptable(d, line, kinds, supp, interf, key)
             if why is not None:
                 refused.append((at, d, why))

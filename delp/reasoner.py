@@ -114,6 +114,7 @@ class Reasoner:
         self._symmetry: Symmetry | None = None
         self.symmetric_answers = 0  # `status` calls answered through a symmetry (statistics)
         self.twin_roots = 0  # roots of plain queries marked defeated through a symmetry (statistics)
+        self.orbit_skips = 0  # defeaters of plain queries settled as images of earlier ones (statistics)
         self._twin_memo: dict = {}  # per argument: its shape and constants (`Twins`), shared by queries
         self._plain: dict[tuple[Literal, bool], Answer] = {}  # answers of plain queries (no trees), memoized
         self.universe = tuple(sorted(self.gp.universe, key=natural_key))
@@ -248,27 +249,35 @@ class Reasoner:
         warranting: Argument | None = None
         # a plain search skips roots that a symmetry fixing the query maps from a defeated root (their
         # trees are the images of its tree: delp.symmetry, *Within one query*)
-        twins: Twins | None = None  # made when a root is found defeated and others follow
+        # (and, within trees, the defeaters a symmetry fixing the query and the line maps from earlier
+        # ones: delp.dialectic, `_Lazy.grow` and `Dialectic._orbit`)
         use_twins = not keep_trees and self.use_twins
-        for side, args in ((Status.YES, pro), (Status.NO, con)):
-            for i, a in enumerate(args):
-                if twins is not None and twins.defeated_twin(a):
-                    self.twin_roots += 1
-                    continue
-                node = self.dialectic.tree(a, full=full, certify=not keep_trees)
-                if keep_trees:
-                    trees.append(self._tree(node))
-                if use_twins and node.mark is Mark.DEFEATED and i + 1 < len(args) >= TWIN_MIN_ROOTS:
-                    if twins is None:
-                        twins = Twins(self.symmetry, self.gp, lit, self._twin_memo)
-                    twins.add(a)
-                if node.mark is Mark.UNDEFEATED and warranting is None and status is Status.UNDECIDED:
-                    status = side
-                    warranting = self.public(a)
-                    if not explain:
-                        break
-            if status is not Status.UNDECIDED and not explain:
-                break
+        twins = Twins(self.symmetry, self.gp, lit, self._twin_memo) if use_twins else None
+        roots_twins = False  # whether a defeated root was recorded
+        self.dialectic.twins = twins
+        try:
+            for side, args in ((Status.YES, pro), (Status.NO, con)):
+                for i, a in enumerate(args):
+                    if roots_twins and twins.defeated_twin(a):
+                        self.twin_roots += 1
+                        continue
+                    node = self.dialectic.tree(a, full=full, certify=not keep_trees)
+                    if keep_trees:
+                        trees.append(self._tree(node))
+                    if use_twins and node.mark is Mark.DEFEATED and i + 1 < len(args) >= TWIN_MIN_ROOTS:
+                        roots_twins = True
+                        twins.add(a)
+                    if node.mark is Mark.UNDEFEATED and warranting is None and status is Status.UNDECIDED:
+                        status = side
+                        warranting = self.public(a)
+                        if not explain:
+                            break
+                if status is not Status.UNDECIDED and not explain:
+                    break
+        finally:
+            self.dialectic.twins = None
+            if twins is not None:
+                self.orbit_skips += twins.orbit_skips
         self._searched_as(lit, status)
         return Answer(
             lit,
@@ -421,7 +430,8 @@ class Reasoner:
         ``literals_derivable``, ``strict_closure``, ``constants``), the work done (``arguments_built``,
         ``candidate_sets``, ``comparisons``, ``tree_nodes`` visited over all queries), and how statuses were
         found (``queries_searched`` by a search; ``statuses_by_symmetry`` read off through a symmetry by
-        `status`; ``twin_roots`` marked defeated through one)."""
+        `status`; ``twin_roots`` marked defeated through one; ``orbit_skips``, defeaters within trees
+        passed over as images of defeaters already looked at)."""
         gp = self.gp
         return {
             "ground_rules": len(gp.rules),
@@ -438,6 +448,7 @@ class Reasoner:
             "queries_searched": sum(len(v) for v in self._searched.values()),
             "statuses_by_symmetry": self.symmetric_answers,
             "twin_roots": self.twin_roots,
+            "orbit_skips": self.orbit_skips,
         }
 
 

@@ -38,6 +38,14 @@ argument A for q (or for its complement) onto an argument σ(A) for the same lit
 onto σ(A)'s, so both roots have the same mark.  `Twins` uses this in a plain query: a root that is the
 σ-image of a root already marked defeated is defeated too, and its tree is not searched.
 
+**Within one tree.**  If σ moreover fixes the constants of every argument of a line, it maps the line
+extended by a defeater D onto the line extended by σ(D), and the subtree below D onto the subtree below
+σ(D): acceptability, concordance and every comparison are σ-invariant.  Both defeaters have the same
+mark, so a node's search looks at one defeater per orbit (`Twins.orbit_key`, `delp.dialectic`).  Orbits
+are found through *classes* of constants, any two of which are swapped by a checked σ (a swap with a
+class's first member, composed: (c1 c2) = (r c1)(r c2)(r c1)), and an argument's key replaces each
+constant σ may move by its class: a lookup instead of a comparison of ground rules.
+
 `Symmetry.mapping` proposes σ from two queries (the involution that swaps their differing constants) and
 `Symmetry.preserves` checks it.  `delp.Reasoner.status` and the plain search of `delp.Reasoner.query`
 use them; docs/semantics.md, *Symmetry*, has the argument at length.
@@ -149,6 +157,24 @@ class Symmetry:
         return False
 
 
+    def matched_alike(self, f: Fact, c) -> bool:
+        """Is fact ``f`` matched by a call that leaves open every position where ``f`` has ``c``?  (Such a
+        call reads the facts of every constant alike; one that names ``c`` reads ``c``'s alone.)"""
+        calls = self.calls
+        if calls is None:
+            return True
+        key, args = f
+        n = len(args)
+        if n > MAX_TOUCH_ARITY:
+            return True
+        masks = self._masks.get(n)
+        if masks is None:
+            masks = self._masks[n] = tuple(product((False, True), repeat=n))
+        for m in masks:
+            if all(o for a, o in zip(args, m) if a == c) and (key, tuple([None if o else a for a, o in zip(args, m)])) in calls:
+                return True
+        return False
+
     def source(self, computed: Iterable[Literal], query: Literal) -> Literal | None:
         """The first of ``computed`` (queries answered by search) that a checked symmetry maps onto
         ``query``, or None."""
@@ -160,81 +186,80 @@ class Symmetry:
 
 
 class Twins:
-    """Arguments of one plain query, and the test that an argument is the image of one of them under a
-    checked symmetry of the query's cone (module docstring, *Within one query*).
+    """The symmetries of one plain query's cone, as orbits of its arguments (module docstring, *Within
+    one query* and *Within one tree*).
 
-    A candidate σ swaps the one constant of an earlier argument that the new one lacks with the one the
-    new one has instead (arguments with the same conclusion and program rules); it must fix the query's
-    constants, pass `Symmetry.preserves`, and map the earlier argument's ground rules exactly onto the new
-    one's.  Only valid while the ground program does not grow (within one query, after its demand).
-
-    A *group* (`record`, `image_of`) is a dict indexed by shape and by the constants less one, so that
-    the earlier arguments that differ from a new one in exactly one constant are found by lookups."""
+    The constants that checked symmetries fixing the query may move fall into *classes* (`klass`): any
+    two of one class are swapped by one.  An argument's *orbit key* under the symmetries that also fix
+    a set of constants (`orbit_key`) is its shape with each constant outside the set replaced by its
+    class, so that arguments mapped onto each other have one key, found by a lookup.  The reasoner marks
+    defeated the roots in the orbit of a root marked defeated (`add`, `defeated_twin`); the tree search
+    (`delp.dialectic`) passes over the defeaters of a node in the orbit of one it took before, under the
+    symmetries that fix the line.  Only valid while the ground program does not grow (within one query,
+    after its demand)."""
 
     def __init__(self, symmetry: Symmetry, gp: GroundProgram, query: Literal, memo: dict | None = None) -> None:
-        """``memo``: a dict kept across queries for the arguments' shapes, constants and ground rules
+        """``memo``: a dict kept across queries for the arguments' shapes, constants and flat forms
         (they do not change as the ground program grows)."""
         self.symmetry = symmetry
         self.gp = gp
         self.fixed = frozenset(a.value for a in query.args)
-        self.defeated: dict = {}  # the roots marked defeated (a group)
+        self._defeated: set = set()  # the orbit keys of the roots marked defeated
         self._checked: dict[tuple, bool] = {}  # (c1, c2) -> does σ = (c1 c2) pass the checks?
         self._memo = {} if memo is None else memo
+        # constant -> its class (None: it may not move), and per profile of the facts that calls read
+        # alike (`Symmetry.matched_alike`), the (representative, class) pairs of the classes with it
+        self._class: dict = {}
+        self._buckets: dict[frozenset, list[tuple[object, int]]] = {}
+        self.orbit_skips = 0  # defeaters passed over as images of earlier ones (statistics, `delp.dialectic`)
 
-    def _features(self, a: Arg) -> tuple[tuple, frozenset, frozenset]:
-        """``a``'s shape (conclusion predicate and the program rules of its ground rules), its constants,
-        and its ground rules as (program rule, head, body) over raw constant values, with its conclusion
-        as (None, conclusion, None)."""
+    def _features(self, a: Arg) -> tuple[tuple, frozenset, tuple | None]:
+        """``a``'s shape, its constants and its *flat* form.  The shape is its conclusion's predicate and
+        sign with, per ground rule in the order of their program rules, the program rule and the
+        predicates and signs of its body literals (two body literals that coincide are one); the flat
+        form is the constant values of its ground rules (head, then body), in that order, then its
+        conclusion's.  So two arguments of one shape whose flat forms agree are equal, and a renaming
+        maps one onto the other if it maps flat form onto flat form.  The flat form is None where two
+        ground rules of ``a`` come from one program rule (their order would depend on the constants)."""
         got = self._memo.get(a.id)
         if got is None:
             rules, lit = self.gp.rules, self.gp.lit
             consts: set = set()
-            raw = []
-
-            def value(lid: int) -> tuple:
-                l = lit(lid)
-                vs = tuple([t.value for t in l.args])
-                consts.update(vs)
-                return (l.predicate, l.negated, vs)
-
-            for r in a.rules:
-                g = rules[r]
-                raw.append((g.source_index, value(g.head), frozenset(value(b) for b in g.body)))
-            c = value(a.conclusion)
-            shape = (c[0], c[1], tuple(sorted(rules[r].source_index for r in a.rules)))
-            raw.append((None, c, None))  # the conclusion, as a pseudo-rule
-            got = self._memo[a.id] = (shape, frozenset(consts), frozenset(raw))
+            by_source = sorted(((rules[r].source_index, rules[r]) for r in a.rules), key=lambda t: t[0])
+            sources = [src for src, _ in by_source]
+            structure = []
+            out: list = []
+            for src, g in by_source:
+                keys = []
+                for lid in (g.head, *g.body):
+                    l = lit(lid)
+                    keys.append((l.predicate, l.negated))
+                    out.extend([t.value for t in l.args])
+                structure.append((src, tuple(keys)))
+            c = lit(a.conclusion)
+            out.extend([t.value for t in c.args])
+            consts.update(out)
+            flat = tuple(out) if len(set(sources)) == len(sources) else None
+            got = self._memo[a.id] = ((c.predicate, c.negated, tuple(structure)), frozenset(consts), flat)
         return got
+
+    def constants(self, a: Arg) -> frozenset:
+        """The constants of ``a``'s ground rules and conclusion."""
+        return self._features(a)[1]
 
     def add(self, a: Arg) -> None:
         """Record a root marked defeated."""
-        self.record(a, self.defeated)
+        k = self.orbit_key(a, self.fixed)
+        if type(k) is not int:
+            self._defeated.add(k)
 
     def defeated_twin(self, a: Arg) -> bool:
         """Is ``a`` the image of a recorded defeated root under a checked symmetry fixing the query?"""
-        return self.image_of(a, self.defeated) is not None
-
-    def record(self, a: Arg, group: dict) -> None:
-        """Add ``a`` to ``group``, a set for `image_of`."""
-        shape, consts, _ = self._features(a)
-        for c in consts:
-            group.setdefault((shape, consts - {c}), []).append((a, c))
-
-    def image_of(self, a: Arg, group: dict) -> Arg | None:
-        """The first member of ``group`` (see `record`) of which ``a`` is the image under a checked symmetry
-        that fixes the query; None if there is none."""
-        if not group:
-            return None
-        shape, mine, raw = self._features(a)
-        for c2 in mine:
-            for b, c1 in group.get((shape, mine - {c2}), ()):
-                if c1 == c2 or not self._swap_ok(c1, c2):
-                    continue
-                if self._maps(b, raw, {c1: c2, c2: c1}):
-                    return b
-        return None
+        k = self.orbit_key(a, self.fixed)
+        return type(k) is not int and k in self._defeated
 
     def _swap_ok(self, c1, c2) -> bool:
+        """Does the swap of ``c1`` and ``c2`` fix the query and the rules and pass `Symmetry.preserves`?"""
         key = (c1, c2) if str(c1) <= str(c2) else (c2, c1)
         got = self._checked.get(key)
         if got is None:
@@ -248,17 +273,61 @@ class Twins:
             self._checked[key] = got
         return got
 
-    def _maps(self, b: Arg, want: frozenset, sigma: dict) -> bool:
-        """Does σ map b's ground rules exactly onto ``want`` (an argument's ground rules, raw)?"""
+    def klass(self, c) -> int | None:
+        """The class of constant ``c`` in this query: the members of a class are each swapped with its
+        first member by a checked symmetry fixing the query (`_swap_ok`), hence with each other:
+        (c1 c2) = (r c1)(r c2)(r c1).  None for a constant no such symmetry moves (the query's, the
+        rules', integers).  Only constants whose facts read alike look the same are tried together, so a
+        class may come out split in two — sharing lost, never soundness."""
+        got = self._class.get(c, -1)
+        if got != -1:
+            return got
+        sym = self.symmetry
+        if type(c) is not str or c in self.fixed or c in sym.fixed:
+            got = None
+        else:
+            profile = frozenset(
+                (key, tuple(["*" if v == c else v for v in args]))
+                for key, args in sym.by_constant.get(c, ())
+                if sym.matched_alike((key, args), c)
+            )
+            bucket = self._buckets.setdefault(profile, [])
+            for rep, k in bucket:
+                if self._swap_ok(rep, c):
+                    got = k
+                    break
+            else:
+                got = len(self._class)
+                bucket.append((c, got))
+        self._class[c] = got
+        return got
 
-        def image(l: tuple) -> tuple:
-            p, n, vs = l
-            return (p, n, tuple([sigma.get(v, v) for v in vs]))
+    def orbit_key(self, a: Arg, fixed: frozenset) -> object:
+        """A key shared by ``a`` and its images under the checked symmetries that fix the constants
+        ``fixed`` (which hold the query's): ``a``'s shape and flat form (`_features`) with each constant
+        outside ``fixed`` replaced by its class.  Where two such constants have the same class, where no
+        constant of ``a`` may move, or where ``a`` has no flat form, the key is ``a.id`` (an int: ``a``
+        alone).
 
-        got = self._features(b)[2]
-        if len(got) != len(want):
-            return False
-        for src, h, body in got:
-            if (src, image(h), None if body is None else frozenset(image(x) for x in body)) not in want:
-                return False
-        return True
+        Equal keys mean the same orbit: if A and A' have the key, with c_1..c_n (of distinct classes)
+        in A where A' has c'_1..c'_n, the product of the swaps (c_i c'_i) — disjoint, each a checked
+        symmetry fixing ``fixed`` — maps A onto A': position by position, each ground rule of A onto the
+        one of A' from the same program rule (no c'_i is in A: A's constants outside ``fixed`` are the
+        c_i, one per class)."""
+        shape, consts, flat = self._features(a)
+        free = consts - fixed
+        if not free or flat is None:
+            return a.id
+        sub: dict = {}
+        seen: set[int] = set()
+        for c in free:
+            k = self.klass(c)
+            if k is None:
+                continue
+            if k in seen:
+                return a.id
+            seen.add(k)
+            sub[c] = ("*", k)  # a placeholder no constant value equals
+        if not sub:
+            return a.id
+        return (shape, tuple([sub.get(v, v) for v in flat]))

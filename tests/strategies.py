@@ -91,3 +91,41 @@ def renamable_programs(draw, max_constants=5):
     queries = ["c"] + [f"{p}({k})" for p in ("u0", "~u1", "w") for k in ks]
     queries += [f"t({a}, {b})" for a in ks for b in ks]
     return " ".join(lines), draw(st.permutations(queries))
+
+
+ALIKE_RULES = [
+    "c -< t.",
+    "~c -< t, a(X).",
+    "c -< t, a(X), b(X).",
+    "~c -< t, a(X), b(X), d(X).",
+    "c -< p(X).",
+    "~c -< p(X), d(X).",
+    "p(X) -< a(X).",
+    "~p(X) -< a(X), b(X).",
+    "p(X) -< b(X), d(X).",
+    "~p(X) <- d(X), e(X).",
+    "q(X, Y) -< a(X), b(Y), diff(X, Y).",
+    "~q(X, Y) -< a(X), a(Y).",
+    "c -< q(X, Y).",
+    "~c -< q(X, Y), d(Y).",
+]
+
+
+@st.composite
+def alike_programs(draw, max_constants=5):
+    """Programs with many alike arguments over symbol constants k1..kn, as the arena's boxes: each
+    constant takes one of a few drawn *profiles* (sets of the unary facts a, b, d, e), and the rules are
+    drawn from `ALIKE_RULES`, whose conclusions c, ~c, p(X) and q(X, Y) are argued through each constant
+    in turn (so that a node has many defeaters mapped onto each other by swaps of constants: the orbits
+    of `delp.symmetry.Twins`).  Returns (text, queries): c, and p and q at every constant, in a drawn
+    order."""
+    n = draw(st.integers(2, max_constants))
+    ks = [f"k{i}" for i in range(1, n + 1)]
+    profiles = draw(st.lists(st.sets(st.sampled_from("abde")), min_size=1, max_size=3))
+    lines = ["t."]
+    for k in ks:
+        lines += [f"{f}({k})." for f in sorted(profiles[draw(st.integers(0, len(profiles) - 1))])]
+    lines += [r for r in ALIKE_RULES if draw(st.booleans())]
+    lines.append("c -< t.")  # c is always in the language
+    queries = ["c"] + [f"p({k})" for k in ks] + [f"q({a}, {b})" for a in ks for b in ks]
+    return " ".join(dict.fromkeys(lines)), draw(st.permutations(queries))

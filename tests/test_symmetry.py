@@ -16,7 +16,7 @@ import delp.reasoner
 import delp.symmetry as symmetry
 from delp import Budget, BudgetExceeded, ContradictoryStrictPart, Program, Reasoner, Status, parse_query
 from delp.symmetry import Symmetry
-from strategies import renamable_programs
+from strategies import alike_programs, renamable_programs
 
 DEFAULT_TWIN_MIN_ROOTS = delp.reasoner.TWIN_MIN_ROOTS
 
@@ -180,6 +180,32 @@ def test_statuses_read_off_by_symmetry_are_the_searched_ones(case):
         assert got == want, (grounding, text)
 
 
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(alike_programs())
+def test_statuses_with_orbits_within_trees_are_the_searched_ones(case):
+    # the same law where a node has many defeaters mapped onto each other (delp.symmetry, *Within one
+    # tree*): a plain query's status, with orbits, is the status of the unpruned search
+    text, queries = case
+    got, want, _ = _statuses(text, queries, "demand")
+    assert got == want, text
+
+
+def test_the_random_programs_do_exercise_orbits():
+    # ... and that property would hold vacuously if no defeater were ever passed over
+    from hypothesis import find
+
+    def skips(case) -> int:
+        r = Reasoner(Program.from_text(case[0]), budget=Budget(max_tree_nodes=20_000, max_arguments=5_000))
+        try:
+            for q in case[1]:
+                r.status(q)
+        except BudgetExceeded:
+            return 0
+        return r.orbit_skips
+
+    assert skips(find(alike_programs(), lambda c: skips(c) >= 5)) >= 5
+
+
 def test_the_random_programs_do_exercise_symmetry():
     # the property above would hold vacuously if no status were ever read off by symmetry: on a fixed
     # sample of the strategy, a good share of the queries is
@@ -228,6 +254,69 @@ def test_with_few_roots_no_twin_is_looked_for():
         assert r.query("c").status is Status.UNDECIDED and r.twin_roots == 9
     finally:
         delp.reasoner.TWIN_MIN_ROOTS = 0
+
+
+# --- orbits within a tree ------------------------------------------------------------------------
+ALIKE = " ".join(f"a(k{i}). b(k{i})." for i in range(1, 6)) + " t. c -< t. ~c -< t, a(X). c -< t, a(X), b(X)."
+
+
+def test_alike_defeaters_of_a_node_are_looked_at_once_per_orbit():
+    # R = {c -< t}; D_i = {~c -< t, a(ki)} and E_i = {c -< t, a(ki), b(ki)}, i = 1..5.  By specificity
+    # D_i ≻ R and E_i ≻ D_i, while E_i and D_j (i ≠ j) block each other.  In R's tree each D_i (proper) is
+    # answered by E_i; below E_i the line may go on only through D_j, E_j with j not used yet (a D_j already
+    # in the line may not come back), and a blocking E_j below a D_i is a leaf.  By induction on the indices
+    # left, every such E is U, so every D_i is D and R is U: c is YES.  The five D_i are alike at R (the
+    # swap of ki and kj fixes the line {R}), so the plain search looks at one of them, and at one D_j below
+    # E_i: fewer nodes than the search without symmetries, the same answer as the unpruned search.
+    r = Reasoner(Program.from_text(ALIKE))
+    assert r.query("c").status is Status.YES
+    assert r.orbit_skips > 0 and r.stats()["orbit_skips"] == r.orbit_skips
+    plain = Reasoner(Program.from_text(ALIKE))
+    plain.use_twins = False
+    assert plain.query("c").status is Status.YES
+    assert r.meter.tree_nodes < plain.meter.tree_nodes
+    assert Reasoner(Program.from_text(ALIKE)).query("c", explain=True).status is Status.YES
+
+
+TOLD_APART = "a(k1). a(k2). a(k3). a(k4). a(k5). b(k5). t. c -< t. ~c -< t, a(X). c -< t, a(X), b(X)."
+
+
+def test_a_fact_that_tells_a_constant_apart_keeps_it_out_of_the_orbit():
+    # As above with b(k5) only: E_5 is the only argument for c besides R.  D_5 is U: its only defeater E_5
+    # is answered by any D_j (j ≠ 5, blocking), which nothing may answer (E_5 is in the line, and D_j has no
+    # other proper defeater).  So ~c is warranted and c is NO.  At R, D_1..D_4 are alike and D_2..D_4 are
+    # passed over once D_1 is marked D (its reply E_5 is an undefeated blocking leaf); D_5, told apart by
+    # b(k5), must still be looked at, and it is U.
+    r = Reasoner(Program.from_text(TOLD_APART))
+    assert r.query("c").status is Status.NO
+    assert r.orbit_skips > 0
+    assert Reasoner(Program.from_text(TOLD_APART)).query("c", explain=True).status is Status.NO
+
+
+def test_without_the_check_orbits_give_wrong_statuses(monkeypatch):
+    # the power of the test above: put every constant that may move in one class, without the check on
+    # the facts, and D_5 is passed over as an image of D_1 — R is taken for U, and c for YES
+    def one_class(self, c):
+        return None if type(c) is not str or c in self.fixed or c in self.symmetry.fixed else 0
+
+    monkeypatch.setattr(symmetry.Twins, "klass", one_class)
+    assert Reasoner(Program.from_text(TOLD_APART)).query("c").status is Status.YES
+
+
+def test_classes_and_orbit_keys():
+    text = "a(k1). a(k2). a(k3). a(k4). a(k5). b(k1). t. c -< t. ~c -< t, a(X). c -< t, a(X), b(X)."
+    r = Reasoner(Program.from_text(text))
+    r.query("c")
+    twins = symmetry.Twins(r.symmetry, r.gp, lit("c"))
+    assert len({twins.klass(f"k{i}") for i in range(2, 6)}) == 1  # alike: swapped pairwise
+    assert twins.klass("k1") != twins.klass("k2")  # b(k1), which the search read, tells k1 apart
+    d = {str(r.public(a).rules[0].display.body[1]): a for a in r.args.arguments(r.gp.index[lit("~c")])}
+    keys = {k: twins.orbit_key(a, twins.fixed) for k, a in d.items()}
+    assert keys["a(k2)"] == keys["a(k3)"] == keys["a(k5)"] != keys["a(k1)"]
+    # with k2 fixed (in the line), the argument through k2 is alone in its orbit; k3..k5 still share one
+    fixed = twins.fixed | {"k2"}
+    assert twins.orbit_key(d["a(k2)"], fixed) == d["a(k2)"].id
+    assert twins.orbit_key(d["a(k3)"], fixed) == twins.orbit_key(d["a(k4)"], fixed)
 
 
 def _consequence_tests_agree(r: Reasoner, sigma: dict) -> bool:
