@@ -40,6 +40,7 @@ CERTIFY_ATTEMPTS = 2  # certificates tried per argument before giving up on it (
 CERTIFY_LIMIT = 512  # replies a certificate may hold
 CERTIFY_AFTER = 128  # tree nodes a query visits before certificates are tried (`Dialectic._certifying`)
 CERTIFY_WIDE = 24  # or attackers of a node from which they are tried at once
+ORBIT_WIDE = 16  # attackers of a node from which its defeaters are grouped into orbits (`Dialectic._orbit`)
 
 
 class DefeatKind(str, Enum):
@@ -307,14 +308,15 @@ class Dialectic:
         top = Node(root, None)
         twins = self.twins if certify else None  # orbits of defeaters (`_orbit`): plain queries only
         # frame: node, line (args), kinds, supporting rules, interfering rules, defeat sequence, cursor, key,
-        # whether the node has looked ahead (`_look`), the constants of the query and the line (with
-        # ``twins``), the orbit keys of the defeaters taken at this node
-        fixed = twins.fixed | twins.constants(root) if twins is not None else None
-        stack: list[list] = [[top, [root], [None], root.rules, frozenset(), self._sequence(root, full), 0, root_key, False, fixed, set()]]
+        # whether the node has looked ahead (`_look`), the orbit keys of the defeaters taken at this node
+        # (None where orbits are not looked for: `_orbits`) and the constants of the query and the line
+        # (computed for such a node when first needed)
+        seq = self._sequence(root, full)
+        stack: list[list] = [[top, [root], [None], root.rules, frozenset(), seq, 0, root_key, False, self._orbits(twins, seq), None]]
         top.defeats = _done(stack[0][5])
         while stack:
             frame = stack[-1]
-            node, line, kinds, supp, interf, seq, cursor, key, looked, fixed, taken = frame
+            node, line, kinds, supp, interf, seq, cursor, key, looked, taken, fixed = frame
             if not full and not looked:
                 frame[8] = True
                 if self._look(frame):
@@ -345,8 +347,11 @@ class Dialectic:
                 stack.pop()
                 continue
             frame[6] = at + 1
-            if twins is not None and self._orbit(twins, d, fixed, taken):
-                continue
+            if taken is not None:
+                if fixed is None:
+                    fixed = frame[10] = self._fixed(twins, line)
+                if self._orbit(twins, d, fixed, taken):
+                    continue
             why = self._acceptable(d, line, kinds, supp, interf, key)
             if why is not None:
                 node.refused.append((at, d, why))
@@ -362,9 +367,23 @@ class Dialectic:
             cseq = self._sequence(d.attacker, full, certify and d.kind is DefeatKind.BLOCKING)
             child = Node(d.attacker, d, defeats=_done(cseq))
             node.children.append(child)
-            cfixed = fixed | twins.constants(d.attacker) if twins is not None else None
-            stack.append([child, line + [d.attacker], kinds + [d.kind], nsupp, ninterf, cseq, 0, ckey, False, cfixed, set()])
+            stack.append([child, line + [d.attacker], kinds + [d.kind], nsupp, ninterf, cseq, 0, ckey, False, self._orbits(twins, cseq), None])
         return top
+
+    @staticmethod
+    def _orbits(twins, seq) -> set | None:
+        """A new record of the orbits taken at a node (`_orbit`), or None where orbits are not looked for:
+        outside plain queries (no ``twins``), and at nodes with fewer than `ORBIT_WIDE` attackers, where
+        the keys would cost more than they save."""
+        return set() if twins is not None and type(seq) is _Lazy and len(seq.groups) >= ORBIT_WIDE else None
+
+    @staticmethod
+    def _fixed(twins, line: list[Arg]) -> frozenset:
+        """The constants a symmetry must fix at the end of ``line``: the query's and those of its arguments."""
+        fixed = twins.fixed
+        for a in line:
+            fixed = fixed | twins.constants(a)
+        return fixed
 
     @staticmethod
     def _orbit(twins, d: Defeat, fixed: frozenset, taken: set) -> bool:
@@ -396,11 +415,12 @@ class Dialectic:
         mutually blocking (52)/(53) and (98)/(99) arguments) is refuted only after whole subtrees below
         its first defeaters have been explored, although a later defeater may have no reply at all; the
         look-ahead finds that one first.  Marks do not depend on the order of exploration."""
-        node, line, kinds, supp, interf, seq, cursor, key, _, fixed, _ = frame
+        node, line, kinds, supp, interf, seq, cursor, key, _, orbits, fixed = frame
         after_blocking = kinds[-1] is DefeatKind.BLOCKING
         memo = self._subtrees
-        twins = self.twins if fixed is not None else None
-        taken: set = set()  # orbits looked at (`_orbit`): each settles its other members as it did itself
+        twins = self.twins
+        # orbits looked at (`_orbit`): each settles its other members as it did itself
+        taken = set() if orbits is not None else None
         refused: list[tuple[int, Defeat, Rejection]] = []
         skipped = False
         certify = key[0] == "certify"
@@ -411,9 +431,12 @@ class Dialectic:
             if d is None:
                 break
             cursor = at + 1
-            if twins is not None and self._orbit(twins, d, fixed, taken):
-                skipped = True
-                continue
+            if taken is not None:
+                if fixed is None:
+                    fixed = frame[10] = self._fixed(twins, line)
+                if self._orbit(twins, d, fixed, taken):
+                    skipped = True
+                    continue
             why = self._acceptable(d, line, kinds, supp, interf, key)
             if why is not None:
                 refused.append((at, d, why))

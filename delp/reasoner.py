@@ -252,7 +252,7 @@ class Reasoner:
         # (and, within trees, the defeaters a symmetry fixing the query and the line maps from earlier
         # ones: delp.dialectic, `_Lazy.grow` and `Dialectic._orbit`)
         use_twins = not keep_trees and self.use_twins
-        twins = Twins(self.symmetry, self.gp, lit, self._twin_memo) if use_twins else None
+        twins = Twins(lambda: self.symmetry, self.gp, lit, self._twin_memo) if use_twins else None
         roots_twins = False  # whether a defeated root was recorded
         self.dialectic.twins = twins
         try:

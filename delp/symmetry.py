@@ -54,7 +54,7 @@ use them; docs/semantics.md, *Symmetry*, has the argument at length.
 from __future__ import annotations
 
 from itertools import product
-from typing import Iterable
+from typing import Callable, Iterable
 
 from .arguments import Arg
 from .grounding import GroundProgram, Key, _key
@@ -198,10 +198,12 @@ class Twins:
     symmetries that fix the line.  Only valid while the ground program does not grow (within one query,
     after its demand)."""
 
-    def __init__(self, symmetry: Symmetry, gp: GroundProgram, query: Literal, memo: dict | None = None) -> None:
-        """``memo``: a dict kept across queries for the arguments' shapes, constants and flat forms
-        (they do not change as the ground program grows)."""
-        self.symmetry = symmetry
+    def __init__(self, symmetry: "Symmetry | Callable[[], Symmetry]", gp: GroundProgram, query: Literal,
+                 memo: dict | None = None) -> None:
+        """``symmetry``: the program's `Symmetry`, or a function giving it (called when first needed);
+        ``memo``: a dict kept across queries for the arguments' shapes, constants and flat forms (they do
+        not change as the ground program grows)."""
+        self._symmetry = symmetry
         self.gp = gp
         self.fixed = frozenset(a.value for a in query.args)
         self._defeated: set = set()  # the orbit keys of the roots marked defeated
@@ -212,6 +214,13 @@ class Twins:
         self._class: dict = {}
         self._buckets: dict[frozenset, list[tuple[object, int]]] = {}
         self.orbit_skips = 0  # defeaters passed over as images of earlier ones (statistics, `delp.dialectic`)
+
+    @property
+    def symmetry(self) -> Symmetry:
+        s = self._symmetry
+        if not isinstance(s, Symmetry):
+            s = self._symmetry = s()
+        return s
 
     def _features(self, a: Arg) -> tuple[tuple, frozenset, tuple | None]:
         """``a``'s shape, its constants and its *flat* form.  The shape is its conclusion's predicate and

@@ -12,6 +12,7 @@ from __future__ import annotations
 import pytest
 from hypothesis import HealthCheck, assume, given, settings
 
+import delp.dialectic
 import delp.reasoner
 import delp.symmetry as symmetry
 from delp import Budget, BudgetExceeded, ContradictoryStrictPart, Program, Reasoner, Status, parse_query
@@ -19,16 +20,20 @@ from delp.symmetry import Symmetry
 from strategies import alike_programs, renamable_programs
 
 DEFAULT_TWIN_MIN_ROOTS = delp.reasoner.TWIN_MIN_ROOTS
+DEFAULT_ORBIT_WIDE = delp.dialectic.ORBIT_WIDE
 
 
 def setup_module():
-    # a plain query looks for twins only from TWIN_MIN_ROOTS roots on a side (below, the checks cost more
-    # than they save); these tests' programs are small, so twins are looked for from the first root
+    # a plain query looks for twins only from TWIN_MIN_ROOTS roots on a side, and for orbits of defeaters
+    # only at nodes with ORBIT_WIDE attackers (below, the checks cost more than they save); these tests'
+    # programs are small, so both are looked for everywhere
     delp.reasoner.TWIN_MIN_ROOTS = 0
+    delp.dialectic.ORBIT_WIDE = 0
 
 
 def teardown_module():
     delp.reasoner.TWIN_MIN_ROOTS = DEFAULT_TWIN_MIN_ROOTS
+    delp.dialectic.ORBIT_WIDE = DEFAULT_ORBIT_WIDE
 
 
 def lit(text: str):
@@ -317,6 +322,20 @@ def test_classes_and_orbit_keys():
     fixed = twins.fixed | {"k2"}
     assert twins.orbit_key(d["a(k2)"], fixed) == d["a(k2)"].id
     assert twins.orbit_key(d["a(k3)"], fixed) == twins.orbit_key(d["a(k4)"], fixed)
+
+
+def test_at_narrow_nodes_no_orbit_is_looked_for():
+    # the default threshold: R's five defeaters (the first test of orbits above) are looked at one by one;
+    # with twenty constants R has twenty, and all but the first are passed over
+    delp.dialectic.ORBIT_WIDE = DEFAULT_ORBIT_WIDE
+    try:
+        r = Reasoner(Program.from_text(ALIKE))
+        assert r.query("c").status is Status.YES and r.orbit_skips == 0
+        facts = " ".join(f"a(k{i}). b(k{i})." for i in range(1, 21))
+        r = Reasoner(Program.from_text(facts + " t. c -< t. ~c -< t, a(X). c -< t, a(X), b(X)."))
+        assert r.query("c").status is Status.YES and r.orbit_skips >= 19
+    finally:
+        delp.dialectic.ORBIT_WIDE = 0
 
 
 def _consequence_tests_agree(r: Reasoner, sigma: dict) -> bool:
