@@ -642,14 +642,27 @@ class Dialectic:
             return got
         got = self._lazy.get(target.id)
         if got is None:
-            order = sorted(self.conflicts.grouped(target), key=lambda g: self._n_attackers(g[0]))  # stable: ties canonical
+            groups = self.conflicts.grouped(target)
+            twins = self.twins if len(groups) >= ORBIT_WIDE else None
+            order = sorted(groups, key=lambda g: self._n_attackers(g[0], twins))  # stable: ties canonical
             got = self._lazy[target.id] = _Lazy(order, _classify, self.criterion.better)
         return got
 
-    def _n_attackers(self, a: Arg) -> int:
-        """How many arguments counter-argue ``a``: a cheap bound on its possible replies."""
+    def _n_attackers(self, a: Arg, twins=None) -> int:
+        """How many arguments counter-argue ``a``: a cheap bound on its possible replies.  With the `Twins`
+        of a plain query, the count of an argument in the orbit of one counted before (under the
+        symmetries fixing the query, automorphisms of its cone) is that one's, and ``a``'s attackers are
+        not built.  (The count only orders the search: it never changes a mark.)"""
         got = self._attackers.get(a.id)
         if got is None:
+            if twins is not None:
+                k = twins.orbit_key(a, twins.fixed)
+                if type(k) is not int:
+                    got = twins.counts.get(k)
+                    if got is None:
+                        got = twins.counts[k] = len(self.conflicts.attackers(a))
+                    self._attackers[a.id] = got
+                    return got
             got = self._attackers[a.id] = len(self.conflicts.attackers(a))
         return got
 

@@ -214,6 +214,7 @@ class Twins:
         self._class: dict = {}
         self._buckets: dict[frozenset, list[tuple[object, int]]] = {}
         self.orbit_skips = 0  # defeaters passed over as images of earlier ones (statistics, `delp.dialectic`)
+        self.counts: dict = {}  # orbit key -> a count that symmetries preserve (`delp.dialectic`)
 
     @property
     def symmetry(self) -> Symmetry:

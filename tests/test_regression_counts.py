@@ -34,14 +34,15 @@ BOUNDS = {
 # a 16-box arena decision: before lazy classification of counter-arguments it took 2,932 comparisons;
 # before the look-ahead (3_106, 460, 678, 728); before proper-only sequences below blocking defeaters 1,398
 # comparisons; before the smaller demand cone (complements of literals of F only, no defeasible instance
-# for what Π decides) and lazy replies in certificates (3_106, 460, 524, 1_211)
-ARENA_BOUND = (1_332, 460, 298, 593)
+# for what Π decides) and lazy replies in certificates (3_106, 460, 524, 1_211); before orbits of defeaters
+# within trees, and attacker counts read off an orbit (1_332, 460, 298, 593)
+ARENA_BOUND = (1_332, 440, 298, 591)
 # the same for the 16-box decision with modelling (level 1): before the look-ahead the depth-first search
 # visited 164,884 tree nodes (with 2,135 comparisons); before line states were keyed by rule sets (so that
 # ⟨A, pref(X, Y)⟩ and ⟨A, choose(X)⟩, one argument's rules through strict rule (98), share the subtrees
 # below them) 1,016 nodes; 3,176 comparisons before proper-only sequences; (3_257, 520, 750, 3_132) before
-# the smaller demand cone and lazy replies in certificates
-ARENA_LEVEL1_BOUND = (1_478, 520, 412, 2_223)
+# the smaller demand cone and lazy replies in certificates; (1_478, 520, 412, 2_223) before orbits
+ARENA_LEVEL1_BOUND = (1_478, 514, 412, 2_185)
 
 
 @pytest.mark.parametrize("name", sorted(BOUNDS))
