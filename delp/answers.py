@@ -46,6 +46,12 @@ class Argument:
     """
 
     __slots__ = ("key", "conclusion", "rule_ids", "_rules", "_derivation", "_build")
+    key: int
+    conclusion: Literal
+    rule_ids: frozenset[int]
+    _rules: "tuple[GroundRule, ...] | None"
+    _derivation: "tuple[Step, ...] | None"
+    _build: "Callable[[], tuple[tuple[GroundRule, ...], tuple[Step, ...]]] | None"
 
     def __init__(
         self,
@@ -64,22 +70,23 @@ class Argument:
     def __setattr__(self, name: str, value: object) -> None:
         raise AttributeError(f"Argument is immutable (cannot set {name})")
 
-    def _ensure(self) -> None:
-        if self._rules is None:
+    def _ensure(self) -> tuple[tuple[GroundRule, ...], tuple[Step, ...]]:
+        rules, steps = self._rules, self._derivation
+        if rules is None or steps is None:
+            assert self._build is not None
             rules, steps = self._build()
             object.__setattr__(self, "_rules", rules)
             object.__setattr__(self, "_derivation", steps)
             object.__setattr__(self, "_build", None)
+        return rules, steps
 
     @property
     def rules(self) -> tuple[GroundRule, ...]:
-        self._ensure()
-        return self._rules
+        return self._ensure()[0]
 
     @property
     def derivation(self) -> tuple["Step", ...]:
-        self._ensure()
-        return self._derivation
+        return self._ensure()[1]
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Argument) and self._ident() == other._ident()

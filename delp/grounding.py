@@ -35,6 +35,13 @@ class GroundRule:
     """
 
     __slots__ = ("id", "head", "body", "kind", "source_index", "label", "_display")
+    id: int  # its place in the ground program's rules
+    head: int  # literal ids (`GroundProgram.lit`)
+    body: tuple[int, ...]
+    kind: RuleKind
+    source_index: int  # the program rule it instantiates (its index in `Program.rules`)
+    label: str | None
+    _display: "Rule | Callable[[], Rule]"
 
     def __init__(
         self,

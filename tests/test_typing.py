@@ -1,0 +1,32 @@
+"""delp's public API is typed: a user's type checker accepts a client written against it.
+
+delp ships ``py.typed``, so mypy reads its annotations in every program that imports it.  The client in
+``tests/typing/client.py`` touches each public class a user meets (Program, Reasoner, Answer, Argument,
+GroundRule, Step, TreeNode, statuses, budgets and errors); it must pass ``mypy --strict`` as written.
+Before the attributes of GroundRule and Argument were declared, mypy rejected ``rule.label`` and
+``argument.conclusion`` (six errors here).  Errors inside delp's own modules are not reported
+(``--follow-imports=silent``): this checks the API a user sees.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import delp
+
+CLIENT = Path(__file__).parent / "typing" / "client.py"
+
+
+def test_a_client_of_the_public_api_passes_mypy_strict(tmp_path, monkeypatch):
+    from mypy import api
+
+    root = Path(delp.__file__).resolve().parent.parent  # where `import delp` finds the package
+    if root.name not in ("site-packages", "dist-packages"):  # an editable install or a checkout
+        monkeypatch.setenv("MYPYPATH", str(root))
+    monkeypatch.chdir(tmp_path)  # no stray package of the working directory is picked up
+    out, err, status = api.run(
+        ["--strict", "--follow-imports=silent", "--cache-dir", os.fspath(tmp_path / "cache"), os.fspath(CLIENT)]
+    )
+    assert status == 0, out + err
+    assert "Success" in out
