@@ -140,8 +140,9 @@ def report(cases=((16, 0), (32, 0), (64, 0), (128, 0), (8, 1), (16, 1), (32, 1),
         "How the work grows (from the statistics above). In each program a `choose` query is searched only "
         "for a box that no symmetry maps onto a box searched before (docs/semantics.md, *Symmetry*): boxes "
         "alike in size, in being near, far or neither from the store and from the deciding robot, and at "
-        "level 1 in being another robot's modelled choice, are searched once. Each searched query's cone "
-        "and trees range over every other box. *per program* divides by the programs answered, *per "
+        "level 1 in being another robot's modelled choice, are searched once. Each searched query's cone, "
+        "and the arguments built for it, range over every other box; within its trees a node looks at one "
+        "defeater per class of alike boxes (orbits: docs/semantics.md, *Symmetry*). *per program* divides by the programs answered, *per "
         "searched query* by the statuses searched; *k* is the exponent fitted against the number of boxes.",
         "",
         "| level | boxes | searched per program | ground rules per searched query | arguments per searched query "

@@ -15,7 +15,6 @@ import click
 from rich.console import Console
 
 from delp import Budget, DelpError, Program, Reasoner, no_cyclic_gc
-from delp.terms import RuleKind
 
 from . import present
 
@@ -193,11 +192,11 @@ def query(file, queries, includes, criterion, as_json, fmt, explain, full, lines
             else:
                 results.append((text, lit, r.query_instances(lit, full=full, explain=want_trees)))
         every = [a for _, _, ans in results for a in ans]
-        nd = collect_not_defeaters(r, every) if explain and (fmt == "json" or why_not) else None
+        nd = r.non_defeaters_in(every) if explain and (fmt == "json" or why_not) else None
     except DelpError as e:
         fail(e)
         return
-    labels = fact_labels(prog) if derivation else None
+    labels = prog.fact_labels() if derivation else None
     namer = present.Namer()
     if fmt == "json":
         if explain:
@@ -246,32 +245,6 @@ def query(file, queries, includes, criterion, as_json, fmt, explain, full, lines
             else:
                 console.print(present.answer_line(a), markup=False, soft_wrap=True)
             first = False
-
-
-def collect_not_defeaters(r: Reasoner, answers) -> dict:
-    """For every argument in the answers' trees: its counter-arguments that are not defeaters.
-
-    Plain data for `present` (which never calls the engine); the REPL may use it too.
-    """
-    out: dict = {}
-    for ans in answers:
-        for t in ans.trees:
-            stack = [t]
-            while stack:
-                n = stack.pop()
-                if n.argument not in out:
-                    out[n.argument] = r.non_defeaters(n.argument)
-                stack.extend(n.children)
-    return out
-
-
-def fact_labels(prog: Program) -> dict:
-    """Fact literal -> its label (the paper's numbers in programs/paper/), for --derivation."""
-    out: dict = {}
-    for rule in prog.rules:
-        if rule.kind is RuleKind.FACT and rule.label is not None and rule.head.is_ground:
-            out.setdefault(rule.head, rule.label)
-    return out
 
 
 def _summary(answers) -> dict:
@@ -348,7 +321,7 @@ def args(file, literal, includes, criterion, as_json, fmt, derivation, defeaters
     except DelpError as e:
         fail(e)
         return
-    labels = fact_labels(prog) if derivation else None
+    labels = prog.fact_labels() if derivation else None
     namer = present.Namer()
     if fmt == "json":
         click.echo(

@@ -55,7 +55,7 @@ from delp import (
 from delp import __version__
 
 from . import present
-from .main import CRITERIA, budget_options, collect_not_defeaters, fact_labels, make_budget, make_console
+from .main import CRITERIA, budget_options, make_budget, make_console
 
 HISTORY_ENV = "DELP_HISTORY_FILE"
 HISTORY_LIMIT = 10_000  # entries kept in the history file: older ones are dropped when a session starts
@@ -403,9 +403,9 @@ class Session:
         r = self.reasoner
         t0 = time.perf_counter()
         answers = self.answers(lit, full=full, explain=True)
-        nd = collect_not_defeaters(r, answers) if why_not else None
+        nd = r.non_defeaters_in(answers) if why_not else None
         elapsed = time.perf_counter() - t0
-        labels = fact_labels(self.program) if derivation else None
+        labels = self.program.fact_labels() if derivation else None
         if not answers:
             self.say(f"{lit}: no ground instances (the program has no constants)")
         namer = present.Namer()
@@ -648,7 +648,7 @@ def _args(s: Session, inp: Input, start: int) -> None:
                     derivation="--derivation" in flags,
                     defeaters=defs,
                     not_defeaters=nds,
-                    fact_labels=fact_labels(s.program) if "--derivation" in flags else None,
+                    fact_labels=s.program.fact_labels() if "--derivation" in flags else None,
                     ascii_only=s.ascii_only,
                     criterion=r.criterion_name,
                 )

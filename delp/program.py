@@ -14,7 +14,7 @@ from typing import Iterable, Sequence
 from .budget import no_cyclic_gc
 from .errors import DelpError, ProgramError
 from .syntax import Include, parse_statements
-from .terms import Priority, Rule, RuleKind
+from .terms import Literal, Priority, Rule, RuleKind
 
 
 @dataclass(frozen=True, slots=True)
@@ -80,6 +80,15 @@ class Program:
     @property
     def defeasible_rules(self) -> tuple[Rule, ...]:
         return tuple(r for r in self.rules if r.kind is RuleKind.DEFEASIBLE)
+
+    def fact_labels(self) -> dict[Literal, str]:
+        """Each labelled ground fact's literal -> its label (the first, if it is written twice): the paper's
+        numbers in programs/paper/, which explanations show beside the facts of a derivation."""
+        out: dict[Literal, str] = {}
+        for rule in self.rules:
+            if rule.kind is RuleKind.FACT and rule.label is not None and rule.head.is_ground:
+                out.setdefault(rule.head, rule.label)
+        return out
 
     def __str__(self) -> str:
         lines = [str(r) for r in self.rules] + [str(p) for p in self.priorities]

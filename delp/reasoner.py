@@ -343,6 +343,19 @@ class Reasoner:
         a = self.args.all[argument.key]
         return tuple(NonDefeat(self.public(n.attacker), self.public(n.sub)) for n in self.dialectic.non_defeaters(a))
 
+    def non_defeaters_in(self, answers: Iterable[Answer]) -> dict[Argument, tuple[NonDefeat, ...]]:
+        """`non_defeaters` of every argument in the answers' trees: plain data for explanations (which
+        show why a counter-argument is no child) without calling back into the reasoner."""
+        out: dict[Argument, tuple[NonDefeat, ...]] = {}
+        for ans in answers:
+            stack = list(ans.trees)
+            while stack:
+                n = stack.pop()
+                if n.argument not in out:
+                    out[n.argument] = self.non_defeaters(n.argument)
+                stack.extend(n.children)
+        return out
+
     def better(self, a: Argument, b: Argument) -> bool:
         return self.criterion.better(self.args.all[a.key], self.args.all[b.key])
 

@@ -15,7 +15,7 @@ from click.testing import CliRunner
 
 from delp import Mark, Program, Reasoner
 from delp.cli import present
-from delp.cli.main import cli, collect_not_defeaters
+from delp.cli.main import cli
 
 ROOT = Path(__file__).resolve().parent.parent
 SCHEMA = json.loads((ROOT / "docs" / "json-schema.json").read_text(encoding="utf-8"))
@@ -96,7 +96,7 @@ def test_json_is_stable_across_runs_and_hash_seeds():
 def test_json_trees_are_the_engines_trees():
     r = Reasoner(Program.from_files([f"{P}/example2.delp"]))
     ans = r.query("choose(box2)", explain=True)
-    nd = collect_not_defeaters(r, [ans])
+    nd = r.non_defeaters_in([ans])
     namer = present.Namer()
     j = present.answer_json(ans, namer, True, not_defeaters=nd)
     assert j["answer"] == "YES" and j["warranted_by"] == namer.name(ans.warranting)

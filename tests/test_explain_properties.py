@@ -20,7 +20,6 @@ from rich.console import Console
 
 from delp import ContradictoryStrictPart, Program, Reasoner
 from delp.cli import present
-from delp.cli.main import collect_not_defeaters
 
 ROOT = Path(__file__).resolve().parent.parent
 VALIDATOR = jsonschema.Draft202012Validator(json.loads((ROOT / "docs" / "json-schema.json").read_text(encoding="utf-8")))
@@ -93,7 +92,7 @@ def expected_answer(j: dict) -> tuple[str, str | None]:
 def test_json_marks_recompute_to_the_engines_answer(text, query, full):
     r = reasoner(text)
     ans = r.query(query, full=full, explain=True)
-    nd = collect_not_defeaters(r, [ans])
+    nd = r.non_defeaters_in([ans])
     namer = present.Namer()
     namer.visit_answers([ans], rejected=True, not_defeaters=nd)
     j = present.answer_json(ans, namer, True, not_defeaters=nd)
@@ -145,7 +144,7 @@ def _walk(t):
 def test_text_and_dot_render_any_answer(text, query, width, ascii_only, full):
     r = reasoner(text)
     ans = r.query(query, full=full, explain=True)
-    nd = collect_not_defeaters(r, [ans])
+    nd = r.non_defeaters_in([ans])
     namer = present.Namer()
     buf = io.StringIO()
     console = Console(file=buf, width=width, color_system=None, highlight=False)

@@ -14,7 +14,7 @@ from rich.console import Console
 
 from delp import Program, Reasoner
 from delp.cli import present
-from delp.cli.main import cli, collect_not_defeaters, fact_labels
+from delp.cli.main import cli
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = ROOT / "programs" / "paper"
@@ -52,8 +52,8 @@ def test_present_imports_no_engine_machinery():
 def test_rendering_never_calls_the_engine(monkeypatch):
     r = Reasoner(Program.from_files([PAPER / "example1.delp"]))
     answers = [r.query("choose(box1)", explain=True, full=True), r.query("choose(box4)", explain=True)]
-    nd = collect_not_defeaters(r, answers)
-    labels = fact_labels(r.program)
+    nd = r.non_defeaters_in(answers)
+    labels = r.program.fact_labels()
 
     def boom(*a, **k):  # pragma: no cover - must not run
         raise AssertionError("the renderer called the engine")

@@ -57,3 +57,11 @@ def test_combination_keeps_order():
 def test_label_and_priority_validation(text, fragment):
     with pytest.raises(DelpError, match=fragment):
         Program.from_text(text)
+
+
+def test_fact_labels_map_each_labelled_ground_fact_to_its_first_label():
+    # (1) and (2) label the facts of the paper's Example 1 style; an unlabelled fact and a labelled rule
+    # have no entry, and a fact written twice keeps its first label
+    p = Program.from_text("(1) box(box1). (2) small(box1). near(box1, store). (3) box(box1). (9) p(X) -< box(X).")
+    labels = {str(k): v for k, v in p.fact_labels().items()}
+    assert labels == {"box(box1)": "1", "small(box1)": "2"}

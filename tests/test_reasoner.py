@@ -102,3 +102,20 @@ def test_statistics_count_tree_nodes_over_all_queries_and_how_statuses_were_foun
     assert [s.status(q).value for q in ("q(a)", "~q(a)", "q(b)", "q(c)")] == ["NO", "YES", "YES", "YES"]
     st = s.stats()
     assert (st["queries_searched"], st["statuses_by_symmetry"]) == (2, 1)
+
+
+def test_non_defeaters_in_the_trees_of_answers():
+    # A = {~flies(tweety) -< penguin(tweety)} and B = {flies(tweety) -< bird(tweety)}, with bird(tweety)
+    # following strictly from penguin(tweety): A is more specific.  B counter-argues A but is no defeater
+    # of it; A defeats B.  Explaining ~flies(tweety) builds the trees of A and of B (both sides), so the
+    # map covers both arguments: A's only counter-argument is a non-defeater, B has none.
+    r = Reasoner(Program.from_text("penguin(tweety). bird(X) <- penguin(X). flies(X) -< bird(X). ~flies(X) -< penguin(X)."))
+    ans = r.query("~flies(tweety)", explain=True)
+    assert ans.status is Status.YES
+    (a,) = ans.arguments
+    (b,) = ans.complement_arguments
+    got = r.non_defeaters_in([ans])
+    assert set(got) == {a, b}
+    assert [(n.attacker, n.attacked) for n in got[a]] == [(b, a)]
+    assert got[b] == ()
+    assert got[a] == r.non_defeaters(a)
