@@ -308,11 +308,13 @@ def _summary(result, timing: bool = True) -> None:
 @click.option("--markdown", "md_file", type=click.Path(dir_okay=False), default=None, help="Write the tables as a markdown fragment.")
 @click.option("--json", "as_json", is_flag=True, help="Print the whole result (statistics and every run) as JSON.")
 @click.option("--no-timing", is_flag=True, help="Leave wall-clock times out (output then depends only on the inputs).")
+@click.option("--jobs", "-j", type=click.IntRange(1), default=1, show_default=True,
+              help="Worker processes for the runs (the results are the same; the runs are independent).")
 @click.option("--quiet", "-q", is_flag=True, help="No progress lines on stderr.")
 @click.option("--force", is_flag=True, help="Overwrite existing output files.")
 @_errors
 def study_cmd(arenas, robots_spec, levels_spec, boxes, seed0, max_steps, max_tree_nodes, fallback, rules_dir, svg_file,
-              md_file, as_json, no_timing, quiet, force):
+              md_file, as_json, no_timing, jobs, quiet, force):
     """Run the same seeded random arenas at several modelling levels and compare them (paired).
 
     \b
@@ -340,7 +342,7 @@ def study_cmd(arenas, robots_spec, levels_spec, boxes, seed0, max_steps, max_tre
                        + (f" ({s.wall_seconds:.1f} s wall)" if not no_timing else ""), err=True)
 
     res = study(seeds, counts, levels, boxes, max_steps=max_steps, max_tree_nodes=max_tree_nodes, policy=policy,
-                rules_dir=rules_dir, on_run=progress)
+                rules_dir=rules_dir, on_run=progress, jobs=jobs)
     command = (f"delp arena study --arenas {arenas} --robots {robots_spec} --levels {','.join(map(str, levels))} "
                f"--boxes {boxes} --seed0 {seed0}"
                + (f" --max-steps {max_steps}" if max_steps != 20000 else "")

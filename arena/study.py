@@ -296,12 +296,15 @@ def study(
     rules_dir: str | None = None,
     engine_factory: Callable[[], object] | None = None,
     on_run: Callable[[RunSummary, int, int], None] | None = None,
+    jobs: int = 1,
 ) -> StudyResult:
     """Run the random arena of every seed at every level; see the module docstring.
 
     ``robots_range`` is anything :func:`robot_counts` accepts (e.g. ``"2-4"``, ``(2, 3, 4)``, ``range(2, 5)``).
     ``engine_factory`` builds a fresh engine per run (default: the DeLP engine on the paper's rules);
-    ``on_run(summary, done, total)`` is called after each run (progress).
+    ``on_run(summary, done, total)`` is called after each run (progress), in the order of the runs.
+    ``jobs`` > 1 spreads the runs over that many worker processes (the default engine only); each run is
+    independent and deterministic, so the result is the same but for its wall-clock fields.
     """
     seeds = tuple(seeds)
     counts = robot_counts(robots_range)
@@ -310,40 +313,62 @@ def study(
         raise ArenaError(f"need distinct levels >= 0, got {levels!r}", "--levels")
     if len(set(seeds)) != len(seeds):
         raise ArenaError("seeds must be distinct", "--seed0")
-    if engine_factory is None:
-        rdir = find_rules_dir(rules_dir, need_modelling=any(lv > 0 for lv in levels))
-
-        def engine_factory():
-            return DelpEngine(rdir, criterion, max_tree_nodes=max_tree_nodes)
-
+    if jobs < 1:
+        raise ArenaError(f"need at least one job, got {jobs}", "--jobs")
+    if jobs > 1 and engine_factory is not None:
+        raise ArenaError("worker processes use the default engine: leave engine_factory out with jobs > 1", "--jobs")
+    rdir = find_rules_dir(rules_dir, need_modelling=any(lv > 0 for lv in levels)) if engine_factory is None else None
     result = StudyResult(seeds, counts, levels, boxes, max_steps, max_tree_nodes, policy.describe())
-    total = len(seeds) * len(levels)
-    for seed in seeds:
-        sc = random_scenario(boxes, result.robots_of(seed), seed)
-        for level in levels:
-            engine = CountingEngine(engine_factory())
-            decider = Decider(engine, policy)
-            config = SimConfig(modelling_level=level, seed=seed, max_steps=max_steps, policy=policy,
-                               criterion=criterion, rules_dir=rules_dir, max_tree_nodes=max_tree_nodes)
-            t0 = time.perf_counter()
-            r = run(sc, config, decider=decider)
-            wall = time.perf_counter() - t0
-            left = [d for d in r.decisions if d.decision.dropped]
-            summary = RunSummary(
-                seed=seed, robots=len(r.initial.robots), level=level, outcome=r.outcome, steps=r.steps,
-                sim_time=round(r.sim_time, 6), delivered=sum(r.delivered_by_size().values()),
-                boxes=len(r.initial.boxes), store_full=any("store" in n for n in r.notes),
-                conflicts=r.conflicts,
-                first_round_conflicts=sum(1 for d in r.decisions if d.step == 0 and d.conflict_with is not None),
-                decisions=len(r.decisions), engine_calls=r.engine_calls, queries=engine.queries,
-                budget_queries=engine.budget, contradictory_programs=engine.contradictory,
-                left_out_decisions=len(left), left_out_boxes=sum(len(d.decision.dropped) for d in left),
-                notes=tuple(r.notes), reasoning_seconds=r.reasoning_seconds, wall_seconds=wall,
-            )
-            result.runs.append(summary)
-            if on_run is not None:
-                on_run(summary, len(result.runs), total)
+    tasks = [(seed, result.robots_of(seed), level, boxes, max_steps, max_tree_nodes, policy, criterion, rules_dir,
+              None if rdir is None else str(rdir)) for seed in seeds for level in levels]
+    if jobs == 1:
+        summaries: Iterable[RunSummary] = (_run_one(*t, engine_factory=engine_factory) for t in tasks)
+        return _collect(result, summaries, on_run, len(tasks))
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    # "spawn": workers start from a fresh interpreter (no state of the caller's is forked into them)
+    with ProcessPoolExecutor(max_workers=min(jobs, len(tasks)) or 1, mp_context=multiprocessing.get_context("spawn")) as pool:
+        return _collect(result, pool.map(_run_task, tasks), on_run, len(tasks))
+
+
+def _collect(result: StudyResult, summaries: Iterable[RunSummary], on_run, total: int) -> StudyResult:
+    for summary in summaries:
+        result.runs.append(summary)
+        if on_run is not None:
+            on_run(summary, len(result.runs), total)
     return result
+
+
+def _run_task(task: tuple) -> RunSummary:
+    """`_run_one` in a worker process."""
+    return _run_one(*task)
+
+
+def _run_one(seed: int, robots: int, level: int, boxes: int, max_steps: int, max_tree_nodes: int, policy: Policy,
+             criterion: str, rules_dir: str | None, rdir: str | None, engine_factory=None) -> RunSummary:
+    """One run of the study: the random arena of ``seed`` with ``robots`` robots, every robot at ``level``."""
+    sc = random_scenario(boxes, robots, seed)
+    inner = engine_factory() if engine_factory is not None else DelpEngine(rdir, criterion, max_tree_nodes=max_tree_nodes)
+    engine = CountingEngine(inner)
+    decider = Decider(engine, policy)
+    config = SimConfig(modelling_level=level, seed=seed, max_steps=max_steps, policy=policy,
+                       criterion=criterion, rules_dir=rules_dir, max_tree_nodes=max_tree_nodes)
+    t0 = time.perf_counter()
+    r = run(sc, config, decider=decider)
+    wall = time.perf_counter() - t0
+    left = [d for d in r.decisions if d.decision.dropped]
+    return RunSummary(
+        seed=seed, robots=len(r.initial.robots), level=level, outcome=r.outcome, steps=r.steps,
+        sim_time=round(r.sim_time, 6), delivered=sum(r.delivered_by_size().values()),
+        boxes=len(r.initial.boxes), store_full=any("store" in n for n in r.notes),
+        conflicts=r.conflicts,
+        first_round_conflicts=sum(1 for d in r.decisions if d.step == 0 and d.conflict_with is not None),
+        decisions=len(r.decisions), engine_calls=r.engine_calls, queries=engine.queries,
+        budget_queries=engine.budget, contradictory_programs=engine.contradictory,
+        left_out_decisions=len(left), left_out_boxes=sum(len(d.decision.dropped) for d in left),
+        notes=tuple(r.notes), reasoning_seconds=r.reasoning_seconds, wall_seconds=wall,
+    )
 
 
 # --- markdown ---------------------------------------------------------------------------------------

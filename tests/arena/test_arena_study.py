@@ -107,3 +107,19 @@ def test_command_writes_and_refuses_to_overwrite(tmp_path):
     d = json.loads(r.stdout)
     assert d["arenas"] == 2 and len(d["runs"]) == 4 and "wall_seconds" not in r.stdout
     assert svg.read_text().startswith("<svg")
+
+
+def test_worker_processes_give_the_same_result(tiny):
+    # the runs are independent and deterministic: spread over two processes, the study is the same one
+    # (the wall-clock fields aside), and progress still comes in the order of the runs
+    seen = []
+    res = study((0, 1, 2), "2-3", (0, 1), **TINY, jobs=2, on_run=lambda s, done, total: seen.append((s.seed, s.level, done)))
+    assert json.dumps(res.to_dict(timing=False), sort_keys=True) == json.dumps(tiny.to_dict(timing=False), sort_keys=True)
+    assert seen == [(s, lv, i + 1) for i, (s, lv) in enumerate((s, lv) for s in (0, 1, 2) for lv in (0, 1))]
+
+
+def test_jobs_must_be_positive_and_use_the_default_engine():
+    with pytest.raises(ArenaError, match="at least one job"):
+        study((0,), 2, (0,), boxes=1, jobs=0)
+    with pytest.raises(ArenaError, match="default engine"):
+        study((0,), 2, (0,), boxes=1, jobs=2, engine_factory=lambda: None)
