@@ -197,9 +197,13 @@ class Dialectic:
         self._defeaters: dict[int, tuple[Defeat, ...]] = {}
         self._non_defeaters: dict[int, tuple[NotADefeater, ...]] = {}
         self._concordant: dict[frozenset[int], bool] = {}
-        # Marked subtrees by line state (see `tree`): (full, argument id, defeat kind, rule sets of the
-        # supporting arguments, rule sets of the interfering arguments) -> Node.
+        # Marked subtrees by line state (see `tree`): (mode, argument id, defeat kind, rule sets of the
+        # supporting arguments, rule sets of the interfering arguments) -> Node.  Full trees and trees for
+        # answers that keep none are shared across queries; pruned trees that are shown only within one
+        # query (`begin_query`): which subtrees a pruned search explores depends on what it finds settled,
+        # and a shown tree must not depend on the queries asked before it.
         self._subtrees: dict[tuple, Node] = {}
+        self._shown: dict[tuple, Node] = {}
         self._ordered: dict[int, tuple[Defeat, ...]] = {}
         self._lazy: dict[int, _Lazy] = {}
         self._lazy_proper: dict[int, _Lazy] = {}  # `_sequence` with proper_only
@@ -210,7 +214,8 @@ class Dialectic:
         self._side_closure: dict[frozenset[int], frozenset[int]] = {}  # rule sets of a side -> its closure
         self._cert_fails: dict[int, int] = {}  # argument -> certificates that failed for it
         # the `Twins` of the plain query being answered (set by the reasoner; None otherwise): orbits of
-        # defeaters under the symmetries that fix the query and the line (`_orbit`, `_Lazy.grow`)
+        # defeaters under the symmetries that fix the query and the line (`_orbit`), and attacker counts
+        # read off an orbit (`_n_attackers`)
         self.twins = None
 
     # --- defeat ---------------------------------------------------------------------------------
@@ -278,6 +283,10 @@ class Dialectic:
         return got
 
     # --- trees ----------------------------------------------------------------------------------
+    def begin_query(self) -> None:
+        """A new query starts: forget the pruned subtrees shown so far (see ``_shown``)."""
+        self._shown.clear()
+
     def tree(self, root: Arg, full: bool = False, certify: bool = False) -> Node:
         """The dialectical tree of ``root``, marked; pruned unless ``full``.  With ``certify`` (pruned trees
         only) a node may be marked U by a certificate instead of by its subtree (`_certificate`), and below
@@ -293,12 +302,12 @@ class Dialectic:
         rules and another conclusion (⟨A, pref(a, b)⟩ and, through a strict rule, ⟨A, choose(a)⟩).
         """
         meter = self.meter
-        memo = self._subtrees
+        certify = certify and not full
+        mode = "certify" if certify else full  # memo keys: trees of different modes are not shared
+        memo = self._shown if mode is False else self._subtrees
         if len(memo) > 500_000:
             memo.clear()
             self._side_closure.clear()
-        certify = certify and not full
-        mode = "certify" if certify else full  # memo keys: trees of different modes are not shared
         root_key = (mode, root.id, None, frozenset((root.rule_set,)), frozenset())
         hit = memo.get(root_key)
         if hit is not None:
@@ -417,7 +426,7 @@ class Dialectic:
         look-ahead finds that one first.  Marks do not depend on the order of exploration."""
         node, line, kinds, supp, interf, seq, cursor, key, _, orbits, fixed = frame
         after_blocking = kinds[-1] is DefeatKind.BLOCKING
-        memo = self._subtrees
+        memo = self._shown if key[0] is False else self._subtrees
         twins = self.twins
         # orbits looked at (`_orbit`): each settles its other members as it did itself
         taken = set() if orbits is not None else None

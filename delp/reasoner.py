@@ -238,6 +238,7 @@ class Reasoner:
 
     def _answer(self, lit: Literal, full: bool, explain: bool, keep_trees: bool) -> Answer:
         self._demand(lit)
+        self.dialectic.begin_query()
         lid = self.gp.index.get(lit)
         if lid is None:
             self._searched_as(lit, Status.UNDECIDED)
@@ -250,7 +251,7 @@ class Reasoner:
         # a plain search skips roots that a symmetry fixing the query maps from a defeated root (their
         # trees are the images of its tree: delp.symmetry, *Within one query*)
         # (and, within trees, the defeaters a symmetry fixing the query and the line maps from earlier
-        # ones: delp.dialectic, `_Lazy.grow` and `Dialectic._orbit`)
+        # ones: `Dialectic._orbit`)
         use_twins = not keep_trees and self.use_twins
         twins = Twins(lambda: self.symmetry, self.gp, lit, self._twin_memo) if use_twins else None
         roots_twins = False  # whether a defeated root was recorded

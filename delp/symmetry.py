@@ -140,7 +140,10 @@ class Symmetry:
                     return False
         return True
 
-    def _matched(self, f: Fact) -> bool:
+    def _matched(self, f: Fact, open_for: object = None) -> bool:
+        """Is fact ``f`` matched by a call made so far?  With ``open_for`` (a constant): by a call that leaves
+        open every position where ``f`` has that constant — such a call reads the facts of every constant
+        alike, where one that names the constant reads its facts alone (`Twins.klass`)."""
         calls = self.calls
         if calls is None:
             return True
@@ -151,27 +154,11 @@ class Symmetry:
         masks = self._masks.get(n)
         if masks is None:
             masks = self._masks[n] = tuple(product((False, True), repeat=n))
+        named = () if open_for is None else tuple(i for i, a in enumerate(args) if a == open_for)
         for m in masks:
+            if named and not all(m[i] for i in named):
+                continue
             if (key, tuple([None if o else a for a, o in zip(args, m)])) in calls:
-                return True
-        return False
-
-
-    def matched_alike(self, f: Fact, c) -> bool:
-        """Is fact ``f`` matched by a call that leaves open every position where ``f`` has ``c``?  (Such a
-        call reads the facts of every constant alike; one that names ``c`` reads ``c``'s alone.)"""
-        calls = self.calls
-        if calls is None:
-            return True
-        key, args = f
-        n = len(args)
-        if n > MAX_TOUCH_ARITY:
-            return True
-        masks = self._masks.get(n)
-        if masks is None:
-            masks = self._masks[n] = tuple(product((False, True), repeat=n))
-        for m in masks:
-            if all(o for a, o in zip(args, m) if a == c) and (key, tuple([None if o else a for a, o in zip(args, m)])) in calls:
                 return True
         return False
 
@@ -210,7 +197,7 @@ class Twins:
         self._checked: dict[tuple, bool] = {}  # (c1, c2) -> does σ = (c1 c2) pass the checks?
         self._memo = {} if memo is None else memo
         # constant -> its class (None: it may not move), and per profile of the facts that calls read
-        # alike (`Symmetry.matched_alike`), the (representative, class) pairs of the classes with it
+        # alike (`Symmetry._matched`), the (representative, class) pairs of the classes with it
         self._class: dict = {}
         self._buckets: dict[frozenset, list[tuple[object, int]]] = {}
         self.orbit_skips = 0  # defeaters passed over as images of earlier ones (statistics, `delp.dialectic`)
@@ -299,7 +286,7 @@ class Twins:
             profile = frozenset(
                 (key, tuple(["*" if v == c else v for v in args]))
                 for key, args in sym.by_constant.get(c, ())
-                if sym.matched_alike((key, args), c)
+                if sym._matched((key, args), c)
             )
             bucket = self._buckets.setdefault(profile, [])
             for rep, k in bucket:

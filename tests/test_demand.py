@@ -252,3 +252,18 @@ def test_every_literal_of_the_ground_program_has_been_a_call(text, rnd):
             (key, tuple(None if o else a for a, o in zip(args, mask))) in calls
             for mask in product((False, True), repeat=len(args))
         ), lit
+
+
+def test_a_shown_pruned_tree_does_not_depend_on_an_earlier_query():
+    # Found by the property above.  The pruned search settles a node as soon as it meets an undefeated
+    # defeater, and its look-ahead takes one whose subtree is already known: explaining q(c, b) first
+    # marked U the subtree of <{~p(c) -< p(a); p(a) -< ~p(b), ~r(b); ~r(b) -< true}, ~p(c)> below
+    # <{q(c, b) -< true}, p(c)>, so the tree of p(c) shown next stopped at it, where on a fresh reasoner
+    # the search first explores <{~p(c) -< p(a); q(a, b) -< true}, ~p(c)> (marked D).  Both trees are
+    # correctly marked; the one shown must not depend on the queries asked before (shown pruned trees now
+    # share subtrees within one query only).
+    text = ("p(X) -< p(X). p(X) -< ~p(Y), ~r(Y). p(X) <- p(X). p(Z) <- ~q(X, X), q(Z, X). q(X, X) -< p(X). "
+            "q(X, Y) -< true. q(c, a). r(a). ~p(X) -< p(a). ~p(b). ~q(b, b). ~r(X) -< true.")
+    alone = answers(text, "demand", ["p(c)"])[0]
+    assert answers(text, "demand", ["q(c, b)", "p(c)"])[1] == alone
+    assert alone[0] == "UNDECIDED"
