@@ -9,10 +9,12 @@ literal, not by the order of grounding), so nothing visible depends on how the p
 
 from __future__ import annotations
 
-from hypothesis import HealthCheck, given, settings
+import math
+
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from delp import Program, Reasoner
+from delp import Budget, BudgetExceeded, Program, Reasoner
 from delp.answers import Answer, TreeNode
 from helpers import PROGRAMS
 
@@ -83,22 +85,33 @@ def canonical(ans: Answer) -> tuple:
     )
 
 
+# count budgets only (a wall-clock limit would make examples flaky): a random program whose arguments
+# explode is left out (`assume`), as a budget may trip after some queries and not after others
+BUDGET = Budget(max_candidates=100_000, max_tree_nodes=100_000, max_arguments=20_000, seconds=math.inf)
+
+
 def answers(text: str, grounding: str, qs: list[str]) -> list[tuple]:
     try:
-        r = Reasoner(Program.from_text(text), grounding=grounding)
+        r = Reasoner(Program.from_text(text), grounding=grounding, budget=BUDGET)
+    except BudgetExceeded:
+        assume(False)
     except Exception as e:  # both modes must refuse the same programs (contradictory Π)
         return [("error", type(e).__name__, str(e))]
-    return [canonical(r.query(q, explain=True)) for q in qs]
+    try:
+        return [canonical(r.query(q, explain=True)) for q in qs]
+    except BudgetExceeded:
+        assume(False)
+        raise  # not reached
 
 
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(fo_program())
 def test_demand_and_full_grounding_explain_alike(text):
     qs = queries()
     assert answers(text, "demand", qs) == answers(text, "full", qs)
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(fo_program(), st.randoms(use_true_random=False))
 def test_an_answer_does_not_depend_on_the_queries_before_it(text, rnd):
     # each query alone, on a fresh reasoner, against the same queries asked in a random order
