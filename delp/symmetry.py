@@ -202,6 +202,9 @@ class Twins:
         self._buckets: dict[frozenset, list[tuple[object, int]]] = {}
         self.orbit_skips = 0  # defeaters passed over as images of earlier ones (statistics, `delp.dialectic`)
         self.counts: dict = {}  # orbit key -> a count that symmetries preserve (`delp.dialectic`)
+        # argument id -> (its orbit key under the symmetries fixing the query, its constants outside the
+        # query's): see `orbit_key`
+        self._key0: dict[int, tuple[object, frozenset]] = {}
 
     @property
     def symmetry(self) -> Symmetry:
@@ -310,9 +313,22 @@ class Twins:
         in A where A' has c'_1..c'_n, the product of the swaps (c_i c'_i) — disjoint, each a checked
         symmetry fixing ``fixed`` — maps A onto A': position by position, each ground rule of A onto the
         one of A' from the same program rule (no c'_i is in A: A's constants outside ``fixed`` are the
-        c_i, one per class)."""
+        c_i, one per class).
+
+        ``fixed`` holds the query's constants, so where ``a`` has none of the others, its constants
+        outside ``fixed`` are those outside the query's, and its key is its key for the query alone
+        (computed once)."""
+        got = self._key0.get(a.id)
+        if got is None:
+            free0 = self._features(a)[1] - self.fixed
+            got = self._key0[a.id] = (self._key(a, free0), free0)
+        if fixed is self.fixed or got[1].isdisjoint(fixed):
+            return got[0]
+        return self._key(a, self._features(a)[1] - fixed)
+
+    def _key(self, a: Arg, free: frozenset) -> object:
+        """`orbit_key` of ``a`` with the constants ``free`` outside the fixed ones."""
         shape, consts, flat = self._features(a)
-        free = consts - fixed
         if not free or flat is None:
             return a.id
         sub: dict = {}
