@@ -282,7 +282,8 @@ def _syntax_error(e: UnexpectedInput, text: str, source: str, start: str) -> Del
     lines = text.split("\n")
     line = getattr(e, "line", None)
     column = getattr(e, "column", None)
-    if not isinstance(line, int) or line < 1:
+    at_end = isinstance(e, UnexpectedEOF) or (isinstance(e, UnexpectedToken) and e.token.type == "$END")
+    if at_end or not isinstance(line, int) or line < 1:
         # end of input: point just after the last non-blank character
         stripped = text.rstrip()
         line = stripped.count("\n") + 1
@@ -312,7 +313,9 @@ def _syntax_error(e: UnexpectedInput, text: str, source: str, start: str) -> Del
         names = set(exp_set)
         if tok.type == "$END":
             msg = "unexpected end of input"
-            if "DOT" in names:
+            if "RPAR" in names:
+                hint = "is a ')' missing?"
+            elif "DOT" in names and start == "start":
                 hint = "is the '.' missing at the end of the last clause?"
         elif "DOT" in names and tok.line is not None and tok.line > _prev_line(e):
             hint = "is the '.' missing at the end of the previous clause?"
@@ -324,6 +327,8 @@ def _syntax_error(e: UnexpectedInput, text: str, source: str, start: str) -> Del
             hint = "a predicate name starts with a lowercase letter"
         elif tok.type in ("INT", "STRING") and "NAME" in names:
             hint = "a literal starts with a predicate name"
+        elif "RPAR" in names and tok.type in ("DOT", "STRICT_ARROW", "DEF_ARROW", "NEG", "LPAR"):
+            hint = "is a ')' missing?"
         elif tok.type == "DOT" and start == "start":
             hint = "a rule body cannot be empty: write 'true' for a presumption ('p -< true.')"
         if tok.type != "$END" and tok.line is not None:
@@ -333,7 +338,8 @@ def _syntax_error(e: UnexpectedInput, text: str, source: str, start: str) -> Del
                 pass
     elif isinstance(e, UnexpectedEOF):
         msg = "unexpected end of input"
-        hint = "is the '.' missing at the end of the last clause?"
+        if start == "start":
+            hint = "is the '.' missing at the end of the last clause?"
     else:  # pragma: no cover - lark's hierarchy is closed
         msg = str(e).splitlines()[0]
     return DelpSyntaxError(msg, pos, line_text, expected, hint)

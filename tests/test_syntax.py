@@ -55,6 +55,15 @@ def test_positions_are_kept():
     assert (st[1].position.line, st[1].position.column) == (3, 4)
 
 
+def test_query_error_at_the_end_points_there_and_asks_for_the_parenthesis():
+    # a query needs no '.', so the hint is about the unclosed '(' only
+    with pytest.raises(DelpSyntaxError) as e:
+        parse_query("choose(box1")
+    msg = str(e.value)
+    assert msg.startswith("<query>:1:12: error: unexpected end of input")
+    assert "is a ')' missing?" in msg and "'.' missing" not in msg
+
+
 def test_query_forms():
     for text in ("choose(box1)", "?- choose(box1).", "choose(box1)."):
         lit, _ = parse_query(text)
@@ -65,7 +74,11 @@ def test_query_forms():
     "text,line,col,hint",
     [
         ("p(a)\nq(b).", 2, 1, "missing at the end of the previous clause"),
-        ("p(a", 1, 3, "missing at the end of the last clause"),
+        # the end of input is just after the last character, and what is missing there is the ')'
+        ("p(a", 1, 4, "is a ')' missing?"),
+        ("p(a)", 1, 5, "missing at the end of the last clause"),
+        ("p(a) -< q(b.", 1, 12, "is a ')' missing?"),
+        ("p(a -< q(b).", 1, 5, "is a ')' missing?"),
         ("a > b.", 1, 3, "priorities are written"),
         ("p(a) -< .", 1, 9, "presumption"),
         ("P(a).", 1, 1, "lowercase"),
