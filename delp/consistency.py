@@ -58,7 +58,7 @@ def consequences(program: Program, max_rules: int = 2_000_000, stop: bool = True
             return stop
         return False
 
-    def lookup(key: Key, positions: tuple[int, ...], values: tuple) -> list[tuple] | set[tuple]:
+    def lookup(key: Key, positions: tuple[int, ...], values: tuple) -> list[tuple] | set[tuple] | tuple[()]:
         if not positions:
             return known.get(key, ())
         ix = index.get((key, positions))
@@ -100,7 +100,7 @@ def consequences(program: Program, max_rules: int = 2_000_000, stop: bool = True
         if r.kind is RuleKind.DEFEASIBLE:
             continue
         if r.kind is RuleKind.FACT and r.head.is_ground:
-            if add(_key(r.head), tuple(a.value for a in r.head.args)):
+            if add(_key(r.head), r.head.values()):
                 return known, True
             continue
         plan = _Compiled(i, r)

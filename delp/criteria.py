@@ -244,16 +244,18 @@ class GeneralizedSpecificity:
         checked: None where Π_G derives the conclusion from them alone.  If the witness does not activate
         b, a ⪰ b is false at once — the usual outcome — and ``a``'s minimal activation sets are not
         computed for it."""
-        got = self._witnesses.get(a.id, False)
-        if got is False:
-            got = None
-            if self.base is not None and a.rules:
-                leaves, _ = self._shape(a)
-                rel = self._relevant(a)
-                h = frozenset(leaves).union(rel.intersection(self.base))
-                if not self._trivially(h, a.conclusion):
-                    got = h
-            self._witnesses[a.id] = got
+        try:
+            return self._witnesses[a.id]
+        except KeyError:
+            pass
+        got = None
+        if self.base is not None and a.rules:
+            leaves, _ = self._shape(a)
+            rel = self._relevant(a)
+            h = frozenset(leaves).union(rel.intersection(self.base))
+            if not self._trivially(h, a.conclusion):
+                got = h
+        self._witnesses[a.id] = got
         return got
 
     def better(self, a: Arg, b: Arg) -> bool:

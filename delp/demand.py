@@ -48,7 +48,7 @@ rules.  No recursion: a chain of 100 000 rules is an iteration.
 
 from __future__ import annotations
 
-from typing import Iterable
+from typing import Any, Iterable
 
 from .budget import no_cyclic_gc
 from .builtins import holds
@@ -234,7 +234,7 @@ class DemandGrounder:
         gp.signatures = signatures(program)
         # ground facts: an indexed table (key -> [(args, rule index)], (key, position, const) -> [...])
         self._facts: dict[Key, list[tuple[tuple, int]]] = {}
-        self._facts_by_arg: dict[tuple[Key, int, Const], list[tuple[tuple, int]]] = {}
+        self._facts_by_arg: dict[tuple[Key, int, str | int], list[tuple[tuple, int]]] = {}
         self._plans_by_head: dict[Key, list[_Compiled]] = {}
         self._strict_by_body: dict[Key, list[tuple[_Compiled, int]]] = {}
         self._rules: list[Rule] = list(program.rules)
@@ -243,7 +243,7 @@ class DemandGrounder:
         for i, r in enumerate(program.rules):
             if r.kind is RuleKind.FACT and r.head.is_ground:
                 k = _key(r.head)
-                entry = (tuple([a.value for a in r.head.args]), i)
+                entry = (r.head.values(), i)
                 self._facts.setdefault(k, []).append(entry)
                 for pos, a in enumerate(entry[0]):
                     self._facts_by_arg.setdefault((k, pos, a), []).append(entry)
@@ -274,7 +274,9 @@ class DemandGrounder:
         self._delta: dict[Key, list[tuple]] = {}
         self._emitted: set = set()  # (rule index, values of its variables): instances already produced
         self._facts_emitted: set[int] = set()
-        self._pending: list[tuple[int, dict | None, Key, tuple]] = []  # instances to materialize
+        # instances to materialize: (rule index, the values of its variables, or None for a fact, or _IN_F;
+        # the head's key and values)
+        self._pending: list[tuple[int, Any, Key, tuple]] = []
         self._lit_ids: dict[tuple[Key, tuple], int] = {}
         self._seen_rules: dict = {}  # (kind, head, body set) -> rule id (-1: a fact)
         self.instances = 0
@@ -304,7 +306,7 @@ class DemandGrounder:
 
     def _demand(self, literals: Iterable[Literal]) -> bool:
         for lit in literals:
-            key, args = _key(lit), tuple([a.value for a in lit.args])
+            key, args = _key(lit), lit.values()
             self._call(key, args)
             self._call((key[0], key[1], not key[2]), args)  # a query's answer weighs both
         if not self._new_consumers and not self._delta and not self._pending:
@@ -622,7 +624,7 @@ class DemandGrounder:
             if binding is _IN_F:  # a literal of F whose instance is not kept (`_emit`)
                 continue
             if binding is None:  # a ground fact
-                ident = (RuleKind.FACT, hid, frozenset())
+                ident: tuple = (RuleKind.FACT, hid, frozenset())
                 if ident not in self._seen_rules:
                     self._seen_rules[ident] = -1
                     gp.facts.append(hid)

@@ -28,12 +28,16 @@ from __future__ import annotations
 from bisect import bisect_left
 from dataclasses import dataclass, field
 from enum import Enum
+from typing import TYPE_CHECKING
 
 from .arguments import Arg, ArgumentBase
 from .budget import Meter
 from .closure import Closure
 from .conflict import Conflicts
 from .criteria import Criterion
+
+if TYPE_CHECKING:
+    from .symmetry import Twins
 
 
 CERTIFY_ATTEMPTS = 2  # certificates tried per argument before giving up on it (`Dialectic._certify`)
@@ -216,7 +220,7 @@ class Dialectic:
         # the `Twins` of the plain query being answered (set by the reasoner; None otherwise): orbits of
         # defeaters under the symmetries that fix the query and the line (`_orbit`), and attacker counts
         # read off an orbit (`_n_attackers`)
-        self.twins = None
+        self.twins: Twins | None = None
 
     # --- defeat ---------------------------------------------------------------------------------
     def defeaters(self, target: Arg) -> tuple[Defeat, ...]:
@@ -308,7 +312,7 @@ class Dialectic:
         if len(memo) > 500_000:
             memo.clear()
             self._side_closure.clear()
-        root_key = (mode, root.id, None, frozenset((root.rule_set,)), frozenset())
+        root_key: tuple = (mode, root.id, None, frozenset((root.rule_set,)), frozenset())
         hit = memo.get(root_key)
         if hit is not None:
             meter.add_tree_node()
@@ -429,7 +433,7 @@ class Dialectic:
         memo = self._shown if key[0] is False else self._subtrees
         twins = self.twins
         # orbits looked at (`_orbit`): each settles its other members as it did itself
-        taken = set() if orbits is not None else None
+        taken: set | None = set() if orbits is not None else None
         refused: list[tuple[int, Defeat, Rejection]] = []
         skipped = False
         certify = key[0] == "certify"
@@ -458,8 +462,8 @@ class Dialectic:
                     continue
                 child = Node(d.attacker, d, shared.children, shared.mark, shared.refused, shared.pruned, shared.defeats, shared.examined, shared.certified)
             else:
-                child = self._leaf(d, line + [d.attacker], kinds + [d.kind], nsupp, ninterf, ckey)
-                if child is None:
+                leaf = self._leaf(d, line + [d.attacker], kinds + [d.kind], nsupp, ninterf, ckey)
+                if leaf is None:
                     skipped = True
                     if certify:
                         if collect is None:
@@ -467,7 +471,7 @@ class Dialectic:
                         if collect:
                             candidates.append((at, d, nsupp if len(line) % 2 == 0 else ninterf, ckey, len(refused)))
                     continue
-                memo[ckey] = child
+                child = memo[ckey] = leaf
             return self._settled_by(node, child, refused, seq, cursor, skipped)
         # with certificates: a defeater shown undefeated by one (`_certificate`) settles the node too —
         # tried where the depth-first search would branch widely, not where it is cheap anyway

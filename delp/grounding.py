@@ -277,7 +277,7 @@ class _Plan:
         for i in range(-1, len(self.lits)):
             if i >= 0:
                 bound.update(self.lits[i].variables())
-            still = []
+            still: list[Builtin] = []
             for b in pending:
                 (self.checks[i + 1] if set(b.variables()) <= bound else still).append(b)
             pending = still
@@ -313,7 +313,7 @@ def _join(store: _Store, plan: _Plan, delta_pos: int, delta: dict[Key, set], old
     try:
         yield from rec(0, {})
     finally:
-        rec = None  # the closure refers to itself: clear the cell, so the store is freed by reference counting
+        del rec  # the closure refers to itself: clear the cell, so the store is freed by reference counting
 
 
 def _complete(plan: _Plan, binding: dict, universe: tuple[Const, ...]) -> Iterator[dict]:
@@ -342,7 +342,7 @@ def _complete(plan: _Plan, binding: dict, universe: tuple[Const, ...]) -> Iterat
     try:
         yield from rec(0, binding)
     finally:
-        rec = None  # as in `_join`
+        del rec  # as in `_join`
 
 
 def ground(program: Program, max_rules: int = 2_000_000, strict_only: bool = False) -> GroundProgram:
@@ -370,7 +370,7 @@ def _ground(program: Program, max_rules: int, strict_only: bool) -> GroundProgra
     def emit(plan: _Plan, binding: dict) -> None:
         head = plan.rule.head.substitute(binding)
         key = _key(head)
-        if store.add(key, head.args):
+        if store.add(key, head.args):  # type: ignore[arg-type]  # an instance's head is ground
             delta.setdefault(key, set()).add((key, head.args))
         instances.append((plan, binding, head))
         if len(instances) > max_rules:

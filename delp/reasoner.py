@@ -20,7 +20,7 @@ from .budget import Budget, Meter, no_cyclic_gc
 from .closure import Closure
 from .conflict import Conflicts
 from .consistency import consequences
-from .criteria import CRITERIA, GeneralizedSpecificity, RulePriority, transitive_priorities
+from .criteria import CRITERIA, Criterion, GeneralizedSpecificity, RulePriority, transitive_priorities
 from .dialectic import Dialectic, Mark, Node
 from .errors import BudgetExceeded, ContradictoryStrictPart, QueryError
 from .demand import DemandGrounder
@@ -100,6 +100,7 @@ class Reasoner:
             self.closure = Closure(self.gp)
         self.args = ArgumentBase(self.gp, self.closure, self.meter)
         self.conflicts = Conflicts(self.gp, self.closure, self.args)
+        self.criterion: Criterion
         if criterion == "specificity":
             self.criterion = GeneralizedSpecificity(self.gp, self.meter, self.closure.base)
         else:
@@ -259,13 +260,13 @@ class Reasoner:
         try:
             for side, args in ((Status.YES, pro), (Status.NO, con)):
                 for i, a in enumerate(args):
-                    if roots_twins and twins.defeated_twin(a):
+                    if roots_twins and twins is not None and twins.defeated_twin(a):
                         self.twin_roots += 1
                         continue
                     node = self.dialectic.tree(a, full=full, certify=not keep_trees)
                     if keep_trees:
                         trees.append(self._tree(node))
-                    if use_twins and node.mark is Mark.DEFEATED and i + 1 < len(args) >= TWIN_MIN_ROOTS:
+                    if twins is not None and node.mark is Mark.DEFEATED and i + 1 < len(args) >= TWIN_MIN_ROOTS:
                         roots_twins = True
                         twins.add(a)
                     if node.mark is Mark.UNDEFEATED and warranting is None and status is Status.UNDECIDED:
@@ -529,9 +530,10 @@ def _derivation(gp: GroundProgram, closure: Closure, a: Arg) -> list[Step]:
                     emitted.add(bl)
                     steps.append(Step(gp.lit(bl), br, tuple(gp.lit(b) for b in (br.body if br else ()))))
             continue
-        r = why.get(l)
-        if r is None:
+        got = why.get(l)
+        if got is None:
             continue
+        r = got
         if post:
             if l not in emitted:
                 emitted.add(l)

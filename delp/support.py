@@ -15,7 +15,7 @@ minimal sub-derivations), so the minimal families are complete.
 from __future__ import annotations
 
 from itertools import product
-from typing import Callable, Iterable, Iterator, Sequence
+from typing import Callable, Iterable, Iterator, Protocol, Sequence
 
 
 class Union:
@@ -68,7 +68,17 @@ def flat(s) -> frozenset[int]:
     return s.flat() if type(s) is Union else s
 
 
-Family = tuple  # of frozenset[int] | Union
+Support = frozenset[int] | Union
+Family = tuple  # of Support
+class Memo(Protocol):
+    """What `solve` needs of its memo: a dict of families, or a view over one (`delp.criteria`)."""
+
+    def __contains__(self, l: int, /) -> bool: ...
+    def __getitem__(self, l: int, /) -> Family: ...
+    def __setitem__(self, l: int, f: Family, /) -> None: ...
+    def update(self, other: dict[int, Family], /) -> None: ...
+
+
 RulesFor = Callable[[int], Sequence[tuple[Sequence[int], int | None]]]
 
 
@@ -98,7 +108,7 @@ def solve(
     target: int,
     rules_for: RulesFor,
     leaf: Callable[[int], Family],
-    known: dict[int, Family],
+    known: Memo,
     accept: Callable[[int, frozenset[int], int | None, tuple], bool] | None = None,
     on_candidates: Callable[[int], None] | None = None,
     settled: Callable[[int], bool] | None = None,
@@ -186,7 +196,8 @@ def _settle(comp, rules_for, leaf, known, accept, on_candidates, settled) -> Non
     while True:
         changed = False
         for l in sorted(comp):
-            cands: list[frozenset[int]] = list(leaf(l))
+            cands: list[Support] = list(leaf(l))
+            s: Support
             if not (settled is not None and settled(l)):
                 for body, tok in rules_for(l):
                     fams = []

@@ -81,7 +81,7 @@ class Symmetry:
         fixed: set = set()
         for r in program.rules:
             if r.kind is RuleKind.FACT and r.head.is_ground:
-                f = (_key(r.head), tuple(a.value for a in r.head.args))
+                f = (_key(r.head), r.head.values())
                 if f in self.facts:
                     continue
                 self.facts.add(f)
@@ -100,8 +100,7 @@ class Symmetry:
         if source.predicate != target.predicate or source.negated != target.negated or source.arity != target.arity:
             return None
         s: dict = {}
-        for x, y in zip(source.args, target.args):
-            x, y = x.value, y.value
+        for x, y in zip(source.values(), target.values()):
             if x == y:
                 if s.setdefault(x, x) != x:
                     return None
@@ -192,7 +191,7 @@ class Twins:
         not change as the ground program grows)."""
         self._symmetry = symmetry
         self.gp = gp
-        self.fixed = frozenset(a.value for a in query.args)
+        self.fixed = frozenset(query.values())
         self._defeated: set = set()  # the orbit keys of the roots marked defeated
         self._checked: dict[tuple, bool] = {}  # (c1, c2) -> does σ = (c1 c2) pass the checks?
         self._memo = {} if memo is None else memo
@@ -234,10 +233,10 @@ class Twins:
                 for lid in (g.head, *g.body):
                     l = lit(lid)
                     keys.append((l.predicate, l.negated))
-                    out.extend([t.value for t in l.args])
+                    out.extend(l.values())
                 structure.append((src, tuple(keys)))
             c = lit(a.conclusion)
-            out.extend([t.value for t in c.args])
+            out.extend(c.values())
             consts.update(out)
             flat = tuple(out) if len(set(sources)) == len(sources) else None
             got = self._memo[a.id] = ((c.predicate, c.negated, tuple(structure)), frozenset(consts), flat)

@@ -295,7 +295,8 @@ def _syntax_error(e: UnexpectedInput, text: str, source: str, start: str) -> Del
     expected = sorted({_TOKEN_NAMES.get(x, x) for x in exp_set})
     hint = None
     if isinstance(e, UnexpectedCharacters):
-        ch = text[e.pos_in_stream] if e.pos_in_stream < len(text) else ""
+        at = e.pos_in_stream
+        ch = text[at] if at is not None and at < len(text) else ""
         msg = f"unexpected character {ch!r}"
         if ch == "-":
             hint = "a defeasible rule is written 'head -< body.'; a strict rule 'head <- body.'"

@@ -10,7 +10,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 from enum import Enum
-from typing import Union
+from typing import Union, final
 
 _BARE_CONST = re.compile(r"[a-z][A-Za-z0-9_]*\Z")
 
@@ -27,6 +27,7 @@ class Position:
         return f"{self.source}:{self.line}:{self.column}"
 
 
+@final
 @dataclass(frozen=True, slots=True, order=True)
 class Var:
     """A logic variable (`X`, `_Y`).  Variables are local to one rule."""
@@ -40,6 +41,7 @@ class Var:
         return self.name
 
 
+@final
 @dataclass(frozen=True, slots=True)
 class Const:
     """A constant: a symbol (``box1``, ``"New York"``) or an integer.
@@ -76,6 +78,7 @@ class Const:
 Term = Union[Var, Const]
 
 
+@final
 @dataclass(frozen=True, slots=True)
 class Literal:
     """An atom ``pred(t1, ..., tn)`` or its strong negation ``~pred(...)``."""
@@ -102,6 +105,10 @@ class Literal:
     @property
     def is_ground(self) -> bool:
         return all(type(a) is Const for a in self.args)
+
+    def values(self) -> tuple[Union[str, int], ...]:
+        """The values of a ground literal's constants, in order."""
+        return tuple([a.value for a in self.args])  # type: ignore[union-attr]  # ground: constants only
 
     def complement(self) -> "Literal":
         return Literal(self.predicate, self.args, not self.negated)
@@ -150,6 +157,7 @@ class BuiltinOp(str, Enum):
 _INFIX = {BuiltinOp.EQ, BuiltinOp.NE, BuiltinOp.LT, BuiltinOp.LE, BuiltinOp.GT, BuiltinOp.GE}
 
 
+@final
 @dataclass(frozen=True, slots=True)
 class Builtin:
     """A built-in condition in a rule body, e.g. ``diff(X, Y)`` or ``N < 3``."""
