@@ -313,7 +313,7 @@ def _join(store: _Store, plan: _Plan, delta_pos: int, delta: dict[Key, set], old
     try:
         yield from rec(0, {})
     finally:
-        del rec  # the closure refers to itself: clear the cell, so the store is freed by reference counting
+        rec = None  # type: ignore[assignment]  # the closure refers to itself: clear the cell, so the store is freed by reference counting
 
 
 def _complete(plan: _Plan, binding: dict, universe: tuple[Const, ...]) -> Iterator[dict]:
@@ -342,7 +342,7 @@ def _complete(plan: _Plan, binding: dict, universe: tuple[Const, ...]) -> Iterat
     try:
         yield from rec(0, binding)
     finally:
-        del rec  # as in `_join`
+        rec = None  # type: ignore[assignment]  # as in `_join`
 
 
 def ground(program: Program, max_rules: int = 2_000_000, strict_only: bool = False) -> GroundProgram:
