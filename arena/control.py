@@ -197,7 +197,8 @@ def store_spots(world: World, box: Box, exclude: frozenset[str]) -> list[tuple[t
     lattice.sort(key=lambda p: (round(math.hypot(cx - p[0], cy - p[1]), 9), -p[1], -p[0]))
     lattice = [p for p in lattice if p not in slots and free(p, box.half)]
     if box.size not in GRABBABLE:
-        return [(p, None) for p in slots if free(p, box.half)] + [(p, None) for p in lattice[:: max(1, len(lattice) // 8)][:8]]
+        plain: list[tuple[tuple[float, float], str | None]] = [(p, None) for p in slots if free(p, box.half)]
+        return plain + [(p, None) for p in lattice[:: max(1, len(lattice) // 8)][:8]]
     out: list[tuple[tuple[float, float], str | None]] = []
     bases = [b for b in world.boxes
              if b.name != box.name and world.delivered(b) and b.on is None and world.box_on(b.name) is None

@@ -151,7 +151,7 @@ class InconsistentProgram(ArenaError):
         Exception.__init__(self)
 
     @property
-    def message(self) -> str:
+    def message(self) -> str:  # type: ignore[override]  # read-only here: worked out from the cause when read
         return str(self.cause)
 
     def __str__(self) -> str:
@@ -292,6 +292,7 @@ class Decider:
         if hit is not None:
             return _replace_seconds(hit, 0.0)
         modelled: list[tuple[str, tuple[str, ...]]] = []
+        boxes: tuple[str, ...] | list[str]
         spent = 0.0
         if level >= 1:
             for other in perception.robots:

@@ -2,13 +2,10 @@
 
 from __future__ import annotations
 
-try:  # the engine's base class, when the engine package is importable
-    from delp.errors import DelpError as _Base
-except Exception:  # pragma: no cover - engine not (yet) importable
-    _Base = Exception
+from delp.errors import DelpError
 
 
-class ArenaError(_Base):
+class ArenaError(DelpError):
     """A bad scenario, an impossible world or a bad arena option.
 
     ``str()`` reads ``source: field: message`` (``source`` and ``field`` omitted when unknown), e.g.

@@ -79,8 +79,11 @@ def overlap(a: Shape, b: Shape) -> bool:
         return math.hypot(a.x - b.x, a.y - b.y) < a.r + b.r - EPS
     if isinstance(a, Square) and isinstance(b, Square):
         return abs(a.x - b.x) < a.h + b.h - EPS and abs(a.y - b.y) < a.h + b.h - EPS
-    d, s = (a, b) if isinstance(a, Disc) else (b, a)
-    return point_square_distance(d.x, d.y, s) < d.r - EPS
+    if isinstance(a, Disc) and isinstance(b, Square):
+        return point_square_distance(a.x, a.y, b) < a.r - EPS
+    if isinstance(a, Square) and isinstance(b, Disc):
+        return point_square_distance(b.x, b.y, a) < b.r - EPS
+    raise TypeError(f"not a shape: {a!r}, {b!r}")
 
 
 def inside(shape: Shape, arena: Rect) -> bool:

@@ -61,8 +61,8 @@ def char_map(world: World) -> list[str]:
                 y += ROW_CM / 2
             x += COL_CM / 2
     sym = robot_symbols(world)
-    for r in world.robots:
-        put(r.x, r.y, sym[r.name])
+    for robot in world.robots:
+        put(robot.x, robot.y, sym[robot.name])
     border = "+" + "-" * cols + "+"
     return [border] + ["|" + "".join(row) + "|" for row in grid] + [border]
 

@@ -161,14 +161,14 @@ def from_dict(data: dict, source: str = "<scenario>", default_name: str = "scena
         _keys(t, {"name", "x", "y", "heading"}, f)
         n = _name(t, f)
         claim(n, f)
-        x, y = _number(t, "x", f"{f}.x"), _number(t, "y", f"{f}.y")
+        rx, ry = _number(t, "x", f"{f}.x"), _number(t, "y", f"{f}.y")
         heading = math.radians(_number(t, "heading", f"{f}.heading", 0.0))
-        if not inside(Disc(x, y, KHEPERA_RADIUS), bounds_world.bounds):
+        if not inside(Disc(rx, ry, KHEPERA_RADIUS), bounds_world.bounds):
             raise ArenaError(
-                f"robot {n} at ({x:g}, {y:g}) with radius {KHEPERA_RADIUS:g} is not inside the {size:g}x{size:g} arena",
-                f"{f}.x" if not KHEPERA_RADIUS <= x <= size - KHEPERA_RADIUS else f"{f}.y",
+                f"robot {n} at ({rx:g}, {ry:g}) with radius {KHEPERA_RADIUS:g} is not inside the {size:g}x{size:g} arena",
+                f"{f}.x" if not KHEPERA_RADIUS <= rx <= size - KHEPERA_RADIUS else f"{f}.y",
             )
-        robots.append(Robot(n, Pose(x, y, heading)))
+        robots.append(Robot(n, Pose(rx, ry, heading)))
     if not robots:
         raise ArenaError("a scenario needs at least one robot ([[robots]])", "robots")
 

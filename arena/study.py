@@ -136,6 +136,13 @@ class StudyResult:
                 return r
         return None
 
+    def run(self, seed: int, level: int) -> RunSummary:
+        """The run of arena ``seed`` at ``level`` (one that was run: KeyError otherwise)."""
+        r = self.get(seed, level)
+        if r is None:
+            raise KeyError((seed, level))
+        return r
+
     def arenas(self, robots: int | None = None) -> list[int]:
         """Seeds run at every level (optionally: with that many robots)."""
         done = {(r.seed, r.level) for r in self.runs}
@@ -144,14 +151,14 @@ class StudyResult:
 
     def common_complete(self, robots: int | None = None) -> list[int]:
         """Arenas completed at every level: the paired set for completion times."""
-        return [s for s in self.arenas(robots) if all(self.get(s, lv).outcome == "complete" for lv in self.levels)]
+        return [s for s in self.arenas(robots) if all(self.run(s, lv).outcome == "complete" for lv in self.levels)]
 
     # --- statistics -----------------------------------------------------------------------------------
     def level_stats(self, level: int, robots: int | None = None, timing: bool = True) -> dict:
         seeds = self.arenas(robots)
-        rs = [self.get(s, level) for s in seeds]
+        rs = [self.run(s, level) for s in seeds]
         common = self.common_complete(robots)
-        times = [self.get(s, level).sim_time for s in common]
+        times = [self.run(s, level).sim_time for s in common]
         decisions = sum(r.decisions for r in rs)
         conflicts = sum(r.conflicts for r in rs)
         d = {
@@ -193,10 +200,10 @@ class StudyResult:
         Completion time (``sim_time``) is compared on the arenas completed at both levels only."""
         seeds = self.arenas(robots)
         if metric == "sim_time":
-            seeds = [s for s in seeds if self.get(s, a).outcome == "complete" and self.get(s, b).outcome == "complete"]
+            seeds = [s for s in seeds if self.run(s, a).outcome == "complete" and self.run(s, b).outcome == "complete"]
         fewer = same = more = 0
         for s in seeds:
-            x, y = getattr(self.get(s, a), metric), getattr(self.get(s, b), metric)
+            x, y = getattr(self.run(s, a), metric), getattr(self.run(s, b), metric)
             if y < x:
                 fewer += 1
             elif y > x:
@@ -211,7 +218,7 @@ class StudyResult:
         deliveries (in practice: the same decisions - modelling changed nothing)."""
         def key(r: RunSummary) -> tuple:
             return (r.outcome, r.steps, r.decisions, r.conflicts, r.first_round_conflicts, r.delivered)
-        return sum(key(self.get(s, a)) == key(self.get(s, b)) for s in self.arenas(robots))
+        return sum(key(self.run(s, a)) == key(self.run(s, b)) for s in self.arenas(robots))
 
     def comparisons(self) -> list[tuple[int, int]]:
         return [(a, b) for i, a in enumerate(self.levels) for b in self.levels[i + 1:]]
@@ -349,7 +356,11 @@ def _run_one(seed: int, robots: int, level: int, boxes: int, max_steps: int, max
              criterion: str, rules_dir: str | None, rdir: str | None, engine_factory=None) -> RunSummary:
     """One run of the study: the random arena of ``seed`` with ``robots`` robots, every robot at ``level``."""
     sc = random_scenario(boxes, robots, seed)
-    inner = engine_factory() if engine_factory is not None else DelpEngine(rdir, criterion, max_tree_nodes=max_tree_nodes)
+    if engine_factory is not None:
+        inner = engine_factory()
+    else:
+        assert rdir is not None  # the caller found the rules directory (`run_study`)
+        inner = DelpEngine(rdir, criterion, max_tree_nodes=max_tree_nodes)
     engine = CountingEngine(inner)
     decider = Decider(engine, policy)
     config = SimConfig(modelling_level=level, seed=seed, max_steps=max_steps, policy=policy,
@@ -445,8 +456,8 @@ def _markdown(res: StudyResult, timing: bool, command: str | None, svg_link: str
     head = ["a → b", "metric"] + ["all arenas" if g is None else f"{g} robots" for g in groups]
     lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for a, b, metrics in res.paired_rows(groups):
-        for label, counts in metrics:
-            cells = [f"{c['fewer']} / {c['same']} / {c['more']} (p {_p(c['p'])})" for c in counts]
+        for label, per_group in metrics:
+            cells = [f"{c['fewer']} / {c['same']} / {c['more']} (p {_p(c['p'])})" for c in per_group]
             lines.append(f"| {a} → {b} | {label} | " + " | ".join(cells) + " |")
         lines.append(f"| {a} → {b} | identical runs (same outcome, steps, decisions, conflicts) | "
                      + " | ".join(f"{res.identical(a, b, g)} of {len(res.arenas(g))}" for g in groups) + " |")

@@ -191,8 +191,8 @@ def violations(world: World) -> list[str]:
             out.append(f"box {b.name} has unknown size {b.size!r}")
             continue
         if b.held_by is not None:
-            r = robots.get(b.held_by)
-            if r is None or r.holding != b.name:
+            holder = robots.get(b.held_by)
+            if holder is None or holder.holding != b.name:
                 out.append(f"box {b.name} says held_by={b.held_by!r} but that robot does not hold it")
             if b.on is not None:
                 out.append(f"held box {b.name} is also on {b.on}")

@@ -142,7 +142,7 @@ def name_list(args: Sequence[Argument], namer: Namer, ascii_only: bool = False) 
     dash = glyphs(ascii_only).range
     while i < len(names):
         j = i
-        while j + 1 < len(names) and nums[j] is not None and nums[j + 1] == nums[j] + 1:
+        while j + 1 < len(names) and (k := nums[j]) is not None and nums[j + 1] == k + 1:
             j += 1
         if j - i >= 2:
             out.append(f"{names[i]}{dash}{names[j]}")
@@ -851,7 +851,7 @@ def argument_json(a: Argument, namer: Namer, *, derivation: bool = False, fact_l
         "rules": [rule_json(r) for r in a.rules],
     }
     if derivation:
-        steps = []
+        steps: list[dict] = []
         for st in a.derivation:
             if st.rule is None:
                 lab = (fact_labels or {}).get(st.literal)

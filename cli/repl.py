@@ -697,7 +697,8 @@ def _listing(s: Session, inp: Input, start: int) -> None:
 def _assert(s: Session, inp: Input, start: int) -> None:
     new_rules, new_prios = _clauses(inp, start, ":assert")
     existing = set(s.program.rules)
-    rules, skipped = [], []
+    rules: list[Rule] = []
+    skipped: list[Rule | Priority] = []
     for r in new_rules:
         if r in existing or r in rules:
             skipped.append(r)
@@ -710,8 +711,8 @@ def _assert(s: Session, inp: Input, start: int) -> None:
     if not rules and not prios:
         return
     _change(s, lambda: Program(s.program.rules + tuple(rules), s.program.priorities + tuple(prios)))
-    for x in [*rules, *prios]:
-        s.say(f"asserted: {x}")
+    for done in [*rules, *prios]:
+        s.say(f"asserted: {done}")
     s.changes += 1
 
 
@@ -741,13 +742,13 @@ def _retract(s: Session, inp: Input, start: int) -> None:
         gone_rules, gone_prios = _clauses(inp, start, ":retract")
         for g in gone_rules:
             key = _shape(g)
-            hit = next(
+            at = next(
                 (i for i, r in enumerate(rules) if _shape(r) == key and (g.label is None or g.label == r.label)),
                 None,
             )
-            if hit is None:
+            if at is None:
                 raise UsageError(f"no such clause: {g}" + ("" if g.label is None else " (with that label)"))
-            removed.append(rules.pop(hit))
+            removed.append(rules.pop(at))
         for p in gone_prios:
             if p not in prios:
                 raise UsageError(f"no such priority: {p}")
@@ -961,7 +962,7 @@ def make_completer(session: Session):
 
         def words(self, text: str, listing: bool):
             m = re.search(r"[A-Za-z0-9_]*\Z", text)
-            word = m.group(0)
+            word = m.group(0) if m else ""
             if word[:1].isupper() or word[:1] == "_":
                 return  # a variable
             preds, consts = self.vocab()
@@ -1079,7 +1080,7 @@ def make_prompt_session(session: Session):
     from prompt_toolkit.key_binding import KeyBindings
     from prompt_toolkit.styles import Style
 
-    history = InMemoryHistory()
+    history: InMemoryHistory | FileHistory = InMemoryHistory()
     path = history_path()
     if path is not None:
         try:
@@ -1115,7 +1116,7 @@ def make_prompt_session(session: Session):
         if is_complete(b.text):
             b.validate_and_handle()
 
-    def continuation(width: int, line_number: int, is_soft_wrap: bool) -> str:
+    def continuation(width: int, line_number: int, is_soft_wrap: int) -> str:
         return "|" + " " * max(width - 1, 0)
 
     return PromptSession(

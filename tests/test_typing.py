@@ -6,11 +6,15 @@ GroundRule, Step, TreeNode, statuses, budgets and errors); it must pass ``mypy -
 Before the attributes of GroundRule and Argument were declared, mypy rejected ``rule.label`` and
 ``argument.conclusion`` (six errors here).  Errors inside delp's own modules are not reported
 (``--follow-imports=silent``): this checks the API a user sees.
+
+delp's own modules — the engine, ``delp.cli`` and ``delp.arena`` — type-check too (plain mypy, not
+``--strict``): a second test runs mypy on the package as it is installed, each subpackage in its place.
 """
 
 from __future__ import annotations
 
 import os
+import shutil
 from pathlib import Path
 
 import delp
@@ -28,5 +32,23 @@ def test_a_client_of_the_public_api_passes_mypy_strict(tmp_path, monkeypatch):
     out, err, status = api.run(
         ["--strict", "--follow-imports=silent", "--cache-dir", os.fspath(tmp_path / "cache"), os.fspath(CLIENT)]
     )
+    assert status == 0, out + err
+    assert "Success" in out
+
+
+def test_delp_itself_type_checks(tmp_path, monkeypatch):
+    from mypy import api
+
+    pkg = Path(delp.__file__).resolve().parent
+    if pkg.parent.name not in ("site-packages", "dist-packages"):
+        # a checkout (or an editable install of one): cli/ and arena/ install as delp.cli and delp.arena,
+        # so the installed layout is put together in a scratch directory
+        checkout = pkg.parent
+        pkg = tmp_path / "delp"
+        shutil.copytree(checkout / "delp", pkg, ignore=shutil.ignore_patterns("__pycache__"))
+        shutil.copytree(checkout / "cli", pkg / "cli", ignore=shutil.ignore_patterns("__pycache__"))
+        shutil.copytree(checkout / "arena", pkg / "arena", ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.chdir(pkg.parent)
+    out, err, status = api.run(["--cache-dir", os.fspath(tmp_path / "cache"), "-p", "delp"])
     assert status == 0, out + err
     assert "Success" in out

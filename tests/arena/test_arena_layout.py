@@ -18,7 +18,7 @@ def test_only_decide_talks_to_the_engine():
         if f.name == "decide.py":
             assert uses, "decide.py is the adapter"
         elif f.name == "errors.py":
-            assert uses == ["from delp.errors import DelpError as _Base"]  # the base class only
+            assert uses == ["from delp.errors import DelpError"]  # the base class only
         elif f.name == "cli.py":
             assert all(u == "from delp import DelpError" for u in uses), uses
         else:
