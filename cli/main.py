@@ -9,6 +9,7 @@ from __future__ import annotations
 import importlib
 import os
 import sys
+import time
 from typing import Sequence
 
 import click
@@ -152,8 +153,14 @@ def cli() -> None:
     help="Ground the whole program when loading (full), only what each query reaches (demand), or full for "
     "small programs and demand otherwise (auto).  Answers and explanations are the same.",
 )
+@click.option(
+    "--stats",
+    is_flag=True,
+    help="After the answers, print to standard error where the time went and what the engine built "
+    "(ground rules, arguments, comparisons, tree nodes).",
+)
 @budget_options
-def query(file, queries, includes, criterion, as_json, fmt, explain, full, lines, derivation, why_not, ascii_only, width, grounding, max_arguments, max_tree_nodes, max_seconds):
+def query(file, queries, includes, criterion, as_json, fmt, explain, full, lines, derivation, why_not, ascii_only, width, grounding, stats, max_arguments, max_tree_nodes, max_seconds):
     """Answer each QUERY about the program in FILE: YES, NO, UNDECIDED or UNKNOWN.
 
     A query with variables (choose(X)) is answered for each ground instance over the program's constants.
@@ -168,9 +175,12 @@ def query(file, queries, includes, criterion, as_json, fmt, explain, full, lines
     """
     fmt = fmt or ("json" if as_json else "text")
     explain = explain or lines or derivation or why_not
+    clock = [time.perf_counter()]
     try:
         prog = load_program(file, includes)
+        clock.append(time.perf_counter())
         r = Reasoner(prog, criterion, make_budget(max_arguments, max_tree_nodes, max_seconds), grounding=grounding)
+        clock.append(time.perf_counter())
         parsed = [(q, r.parse(q)) for q in queries]
         if fmt == "text" and not explain:
             # statuses alone: `Reasoner.status` may read them off symmetric queries (docs/api.md)
@@ -180,9 +190,12 @@ def query(file, queries, includes, criterion, as_json, fmt, explain, full, lines
                     for _, lit in parsed
                     for l in ([lit] if lit.is_ground else r.instances(lit))
                 ]
+            clock.append(time.perf_counter())
             console, ascii_only = make_console(ascii_only, width)
             for line in lines_out:
                 console.print(line, markup=False, soft_wrap=True)
+            if stats:
+                _stats(r, clock)
             return
         want_trees = explain or fmt == "dot"
         results = []
@@ -193,9 +206,24 @@ def query(file, queries, includes, criterion, as_json, fmt, explain, full, lines
                 results.append((text, lit, r.query_instances(lit, full=full, explain=want_trees)))
         every = [a for _, _, ans in results for a in ans]
         nd = r.non_defeaters_in(every) if explain and (fmt == "json" or why_not) else None
+        clock.append(time.perf_counter())
     except DelpError as e:
         fail(e)
         return
+    _show(results, every, nd, prog, fmt, explain, derivation, lines, why_not, ascii_only, width, r.criterion_name)
+    if stats:
+        _stats(r, clock)
+
+
+def _stats(r: Reasoner, clock: list[float]) -> None:
+    """`--stats` (to standard error, so that the answers on standard output stay byte for byte the same)."""
+    seconds = {"parse": clock[1] - clock[0], "load": clock[2] - clock[1], "queries": clock[3] - clock[2],
+               "grounding": r.ground_seconds}
+    click.echo(present.stats_text(seconds, r.stats(), r.grounding), err=True)
+
+
+def _show(results, every, nd, prog, fmt, explain, derivation, lines, why_not, ascii_only, width, criterion) -> None:
+    """Print the answers of `query` (with their explanations) in the chosen format."""
     labels = prog.fact_labels() if derivation else None
     namer = present.Namer()
     if fmt == "json":
@@ -238,7 +266,7 @@ def query(file, queries, includes, criterion, as_json, fmt, explain, full, lines
                             why_not=why_not,
                             not_defeaters=nd,
                             fact_labels=labels,
-                            criterion=r.criterion_name,
+                            criterion=criterion,
                         )
                     )
                 )

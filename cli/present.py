@@ -179,6 +179,25 @@ def status_line(query, status) -> str:
     return f"{query}: {status.value}"
 
 
+def stats_text(seconds: dict[str, float], counts: dict[str, int], grounding: str) -> str:
+    """`delp query --stats`: where the time went (``parse``, ``load``, ``queries``, and ``grounding``
+    within the queries) and what the engine built (`Reasoner.stats`).  ``grounding`` is the reasoner's
+    mode: ``full`` grounds the whole program when loading, ``demand`` in the queries."""
+    ms = {k: f"{v * 1000:.1f} ms" for k, v in seconds.items()}
+    if grounding == "full":
+        where = f"load {ms['load']} (grounding the whole program), queries {ms['queries']}"
+    else:
+        where = f"load {ms['load']}, queries {ms['queries']} (of which grounding on demand {ms['grounding']})"
+    lines = [
+        f"stats: parse {ms['parse']}, {where}",
+        f"stats: ground rules {counts['ground_rules']:,}, arguments {counts['arguments_built']:,}, "
+        f"comparisons {counts['comparisons']:,}, tree nodes {counts['tree_nodes']:,}",
+        f"stats: statuses searched {counts['queries_searched']:,}, read off by symmetry "
+        f"{counts['statuses_by_symmetry']:,}",
+    ]
+    return "\n".join(lines)
+
+
 def outcome(node: TreeNode) -> str:
     """'undefeated', 'defeated' (some undefeated proper defeater) or 'blocked' (only blocking ones)."""
     if node.mark is Mark.UNDEFEATED:

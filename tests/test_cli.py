@@ -161,3 +161,29 @@ def test_plain_answers_are_the_statuses_of_the_json_answers():
     want.append(f"{doc['results'][1]['query']}: {doc['results'][1]['answer']}")
     assert text.exit_code == 0 and text.output.splitlines() == want
     assert len(want) > 16
+
+
+@pytest.mark.parametrize("fmt", [[], ["--json"], ["--explain"]])
+def test_stats_go_to_stderr_and_leave_the_answers_as_they_are(fmt):
+    plain = run("query", EX2, "choose(X)", *fmt)
+    with_stats = run("query", EX2, "choose(X)", *fmt, "--stats")
+    assert with_stats.exit_code == 0
+    assert with_stats.stdout == plain.stdout  # byte for byte
+    lines = with_stats.stderr.splitlines()
+    assert len(lines) == 3 and all(line.startswith("stats: ") for line in lines)
+
+
+def test_stats_report_the_reasoners_own_counts():
+    # the same program and queries through the library: the counts must agree (times are not compared)
+    from delp import Program, Reasoner
+
+    r = Reasoner(Program.from_files([EX2]))
+    for q in ("choose(box1)", "choose(box2)"):
+        r.status(q)
+    s = r.stats()
+    out = run("query", EX2, "choose(box1)", "choose(box2)", "--stats").stderr
+    assert "load " in out and "(grounding the whole program)" in out  # a small program is ground whole
+    assert f"ground rules {s['ground_rules']:,}, arguments {s['arguments_built']:,}, comparisons {s['comparisons']:,}, tree nodes {s['tree_nodes']:,}" in out
+    assert f"statuses searched {s['queries_searched']:,}, read off by symmetry {s['statuses_by_symmetry']:,}" in out
+    demand = run("query", EX2, "choose(box1)", "--grounding", "demand", "--stats").stderr
+    assert "grounding on demand" in demand
