@@ -181,8 +181,8 @@ def status_line(query, status) -> str:
 
 def stats_text(seconds: dict[str, float], counts: dict[str, int], grounding: str) -> str:
     """`delp query --stats`: where the time went (``parse``, ``load``, ``queries``, and ``grounding``
-    within the queries) and what the engine built (`Reasoner.stats`).  ``grounding`` is the reasoner's
-    mode: ``full`` grounds the whole program when loading, ``demand`` in the queries."""
+    within the queries) and what the engine built (its statistics, as counted).  ``grounding`` is the
+    grounding mode: ``full`` grounds the whole program when loading, ``demand`` in the queries."""
     ms = {k: f"{v * 1000:.1f} ms" for k, v in seconds.items()}
     if grounding == "full":
         where = f"load {ms['load']} (grounding the whole program), queries {ms['queries']}"
