@@ -28,6 +28,7 @@ import difflib
 import os
 import re
 import shlex
+import signal
 import sys
 import time
 import traceback
@@ -43,6 +44,7 @@ from delp import (
     Builtin,
     Const,
     DelpError,
+    Interrupted,
     Literal,
     Position,
     Priority,
@@ -326,10 +328,11 @@ class Session:
 
     # --- running one input ----------------------------------------------------------------------
     def execute(self, inp: Input) -> None:
-        """Run one complete input.  Errors are reported and counted; `Quit` and Ctrl-C propagate."""
+        """Run one complete input.  Errors are reported and counted; `Quit` and Ctrl-C (`KeyboardInterrupt`,
+        or the engine's `Interrupted`) propagate."""
         try:
             self._execute(inp)
-        except (Quit, KeyboardInterrupt):
+        except (Quit, KeyboardInterrupt, Interrupted):
             raise
         except DelpError as e:
             self.report(str(e), inp)
@@ -1146,13 +1149,32 @@ def run_interactive(session: Session) -> int:
             continue
         except EOFError:  # Ctrl-D on an empty line
             break
+        previous = signal.signal(signal.SIGINT, _interrupting(session))
         try:
             session.execute(Input(text, "<input>", 1))
         except Quit:
             break
-        except KeyboardInterrupt:
+        except (KeyboardInterrupt, Interrupted):
             session.interrupted()
+        finally:
+            signal.signal(signal.SIGINT, previous)
     return 0
+
+
+def _interrupting(session: Session):
+    """The Ctrl-C handler while an input runs.  It raises `KeyboardInterrupt` at once, as Python's own
+    handler does, and also asks the reasoner to stop (`Reasoner.interrupt`): a `KeyboardInterrupt` raised
+    where the interpreter cannot pass it on (code run from inside the interpreter's own machinery swallows
+    it) would otherwise be lost, and the query would run to its end; the reasoner raises `Interrupted` at
+    its next budget check instead."""
+
+    def handler(signum, frame) -> None:
+        r = session._reasoner
+        if r is not None:
+            r.interrupt()
+        raise KeyboardInterrupt
+
+    return handler
 
 
 def run_plain(session: Session, stream: TextIO) -> int:

@@ -11,6 +11,7 @@ from .errors import (
     ContradictoryStrictPart,
     DelpError,
     DelpSyntaxError,
+    Interrupted,
     ProgramError,
     QueryError,
 )
@@ -35,6 +36,7 @@ __all__ = [
     "DelpError",
     "DelpSyntaxError",
     "GroundRule",
+    "Interrupted",
     "Literal",
     "Mark",
     "NonDefeat",

@@ -8,7 +8,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Iterator
 
-from .errors import BudgetExceeded
+from .errors import BudgetExceeded, Interrupted
 
 
 @dataclass(frozen=True, slots=True)
@@ -34,15 +34,21 @@ class Meter:
     tree_nodes_total: int = 0  # over all queries
     comparisons: int = 0
     deadline: float = field(default=float("inf"))
+    # set by `Reasoner.interrupt` (a signal handler, another thread): the running query stops at its next
+    # check; cleared when a query starts
+    interrupted: bool = False
 
     def start_query(self) -> None:
         self.tree_nodes = 0
+        self.interrupted = False
         self.deadline = time.monotonic() + self.budget.seconds
 
     def stop_query(self) -> None:
         self.deadline = float("inf")
 
     def tick_time(self) -> None:
+        if self.interrupted:
+            raise Interrupted()
         if time.monotonic() > self.deadline:
             raise BudgetExceeded("seconds per query", self.budget.seconds, "raise --max-seconds, or simplify the program")
 

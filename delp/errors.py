@@ -80,6 +80,16 @@ class QueryError(DelpError):
     """A query that cannot be answered as written."""
 
 
+class Interrupted(DelpError):
+    """The running query was interrupted (`Reasoner.interrupt`, e.g. from a Ctrl-C handler).  As for an
+    exceeded budget, no answer is given; the reasoner stays usable."""
+
+    exit_code = 130  # as for a process ended by SIGINT
+
+    def __init__(self) -> None:
+        super().__init__("interrupted")
+
+
 class BudgetExceeded(DelpError):
     """An explicit resource budget was exhausted.  The answer is not given, rather than given partially."""
 

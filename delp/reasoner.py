@@ -157,6 +157,13 @@ class Reasoner:
         return lit
 
     # --- queries --------------------------------------------------------------------------------
+    def interrupt(self) -> None:
+        """Stop the query running in this reasoner: it raises `Interrupted` at its next budget check (the
+        checks that enforce the time budget, made throughout argument construction and the tree search).
+        Safe to call from a signal handler or another thread; the reasoner stays usable, as after an
+        exceeded budget.  A query started afterwards is not affected."""
+        self.meter.interrupted = True
+
     def query(self, query: str | Literal, full: bool = False, explain: bool = False, trees: bool | None = None) -> Answer:
         """Answer a ground query.
 

@@ -38,3 +38,38 @@ def test_activation_set_budget():
 
 def test_generous_budget_answers():
     assert Reasoner(Program.from_files([EX2]), budget=Budget()).query("choose(box2)").status.value == "YES"
+
+
+def _slow_program(n: int = 13) -> Program:
+    """Arguments for q_n double at every step (q_i from q_(i-1) directly or through r_(i-1)): seconds."""
+    lines = ["q0."]
+    for i in range(1, n + 1):
+        lines += [f"q{i} -< q{i - 1}.", f"q{i} -< r{i - 1}.", f"r{i - 1} -< q{i - 1}."]
+    lines.append(f"~q{n} -< q0.")
+    return Program.from_text("\n".join(lines))
+
+
+def test_interrupt_stops_the_running_query_and_the_reasoner_stays_usable():
+    import threading
+
+    from delp import Interrupted
+
+    r = Reasoner(_slow_program(), budget=Budget(max_arguments=100_000_000, max_candidates=100_000_000, seconds=600))
+    # from another thread, as a signal handler would: the query stops at its next budget check
+    timer = threading.Timer(0.2, r.interrupt)
+    timer.start()
+    try:
+        with pytest.raises(Interrupted) as e:
+            r.query("q13")
+    finally:
+        timer.cancel()
+    assert str(e.value) == "interrupted" and e.value.exit_code == 130
+    # the flag does not outlive the query: the next one runs to its answer (q3 has 2^3 arguments and
+    # no counter-argument: warranted)
+    assert r.query("q3").status.value == "YES"
+
+
+def test_an_interrupt_before_a_query_does_not_stop_it():
+    r = Reasoner(_slow_program(4))
+    r.interrupt()
+    assert r.query("q2").status.value == "YES"

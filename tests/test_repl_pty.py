@@ -160,11 +160,12 @@ def test_multi_line_input_submits_only_when_complete(spawn):
     assert r.quit() == 0
 
 
-def slow_program(path: Path, n: int = 13) -> Path:
+def slow_program(path: Path, n: int = 14) -> Path:
     """Arguments for q_n double at every step: q_i follows from q_(i-1) directly or through r_(i-1).
 
-    Measured on the development machine: n = 12 takes 5-6 s, n = 13 about 15 s, n = 14 about 2 minutes
-    (with the argument budget raised).  The test below needs only that it runs for more than 2.5 s.
+    Measured on the development machine (with the argument budget raised): n = 12 takes about 2 s, n = 13
+    about 6 s, n = 14 about 18 s.  The test below needs it to run for more than 2.5 s, and for long enough
+    after that that an interrupt which did not land would show as no "interrupted" within 5 s.
     """
     lines = ["q0."]
     for i in range(1, n + 1):
@@ -179,10 +180,10 @@ def test_ctrl_c_interrupts_a_slow_query_and_keeps_the_program(spawn, tmp_path):
     r = spawn("--max-arguments", "100000000", "--max-seconds", "600", str(prog))
     r.prompt()
     r.ask(":assert extra.", r"asserted: extra\.")
-    r.child.send("q13.\r")
+    r.child.send("q14.\r")
     started = time.monotonic()
     # it really is slow: no answer within 2.5 s
-    assert r.child.expect([r"q13: ", pexpect.TIMEOUT], timeout=2.5) == 1
+    assert r.child.expect([r"q14: ", pexpect.TIMEOUT], timeout=2.5) == 1
     r.child.sendintr()
     r.expect(r"interrupted \(the program is unchanged\)", timeout=5)
     assert time.monotonic() - started < 8
