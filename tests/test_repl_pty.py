@@ -181,12 +181,10 @@ def test_ctrl_c_interrupts_a_slow_query_and_keeps_the_program(spawn, tmp_path):
     r.prompt()
     r.ask(":assert extra.", r"asserted: extra\.")
     r.child.send("q14.\r")
-    started = time.monotonic()
     # it really is slow: no answer within 2.5 s
     assert r.child.expect([r"q14: ", pexpect.TIMEOUT], timeout=2.5) == 1
     r.child.sendintr()
-    r.expect(r"interrupted \(the program is unchanged\)", timeout=5)
-    assert time.monotonic() - started < 8
+    r.expect(r"interrupted \(the program is unchanged\)", timeout=5)  # the interrupt lands, and soon
     r.prompt()
     r.ask("q3.", r"q3: YES")
     r.ask("extra.", r"extra: YES")  # the session's change survived
