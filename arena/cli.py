@@ -1,4 +1,4 @@
-"""Commands: ``delp arena show|dump|random`` and ``delp simulate`` (registered by the main CLI).
+"""Commands: ``delp arena show|dump|decide|random|study`` and ``delp simulate`` (registered by the main CLI).
 
 No command overwrites an existing file without ``--force``; on any error nothing is written.
 """
@@ -82,7 +82,7 @@ def _random_options(f):
 
 @click.group("arena", context_settings={"help_option_names": ["-h", "--help"]})
 def arena() -> None:
-    """The Khepera arena of Ferretti et al.: show scenarios, dump a robot's perception.
+    """The Khepera arena of Ferretti et al.: show scenarios, dump a robot's perception, decide.
 
     SCENARIO is a TOML file (docs/arena.md) or a preset: fig1a, fig1b, fig1c.
     """
@@ -145,6 +145,77 @@ def _output(text: str, output: str, force: bool) -> Path | None:
     _refuse(path, force, "--output")
     _write(path, text)
     return path
+
+
+@arena.command("decide")
+@click.argument("scenario", required=False)
+@click.option("--robot", "-r", "robot", default=None, help="Who decides (default: the first robot).")
+@_random_options
+@click.option("--modelling-level", "level", type=click.IntRange(0), default=0, show_default=True,
+              help="Recursive-modelling level (0: no modelling; k: model the other robots at k-1).")
+@click.option("--fallback", type=click.Choice(["any", "undecided", "idle"]), default="any", show_default=True,
+              help="No box warranted: take an UNDECIDED one, then a NO one (any); only UNDECIDED; or stay idle.")
+@click.option("--tie-break", default="distance,name", show_default=True, help="Order among equally acceptable boxes (distance, store, size, name).")
+@click.option("--rules", "rules_dir", type=click.Path(file_okay=False), default=None,
+              help="Directory with rules.delp and modelling.delp (default: the repository's programs/paper).")
+@click.option("--criterion", type=click.Choice(["specificity", "priorities"]), default="specificity", show_default=True)
+@click.option("--max-tree-nodes", type=click.IntRange(1), default=50_000, show_default=True,
+              help="Engine budget per query; an exhausted query counts as BUDGET (not warranted).")
+@click.option("--json", "as_json", is_flag=True, help="Print the decision as JSON.")
+@click.option("--no-timing", is_flag=True, help="Leave the reasoning time out (output then depends only on the inputs).")
+@click.option("--program", "program_file", type=click.Path(dir_okay=False), default=None,
+              help="Write the decision's whole program, with its answers as expect lines (for delp query --explain).")
+@click.option("--force", is_flag=True, help="Overwrite an existing --program file.")
+@_errors
+def decide(scenario, robot, boxes, robots, seed, level, fallback, tie_break, rules_dir, criterion, max_tree_nodes,
+           as_json, no_timing, program_file, force):
+    """ROBOT's decision on SCENARIO as the camera sees it now: the status of choose(B) for every box, the box
+    it takes and why, and (with --modelling-level) what it models the other robots to choose.
+
+    \b
+      delp arena decide fig1c --robot khep1
+      delp arena decide fig1c --robot khep1 --modelling-level 1 --program khep1.delp
+      delp query khep1.delp "choose(box1)" --explain
+    """
+    from .decide import FALLBACKS, Decider, Policy, header
+
+    sc = _scenario(scenario, boxes, robots, seed)
+    names = sorted(r.name for r in sc.world.robots)
+    who = robot or names[0]
+    if who not in names:
+        raise ArenaError(f"no robot named {who!r} in {sc.name} (robots: {', '.join(names)})", "--robot")
+    out_path = Path(program_file) if program_file else None
+    if out_path is not None:
+        _refuse(out_path, force, "--program")
+    policy = Policy(tie_break=tuple(k.strip() for k in tie_break.split(",") if k.strip()), fallback=FALLBACKS[fallback])
+    decider = Decider.from_rules(rules_dir, policy=policy, criterion=criterion, need_modelling=level > 0,
+                                 max_tree_nodes=max_tree_nodes)
+    frame = perceive(sc.world, sc.thresholds)
+    d = decider.decide(frame, who, level)
+    if out_path is not None:
+        _write(out_path, header(d, 0, 0.0, criterion) + d.program)
+    if as_json:
+        doc = d.as_dict()
+        if no_timing:
+            doc.pop("reasoning_seconds", None)
+        click.echo(json.dumps({"scenario": sc.name, **doc}, indent=2))
+    else:
+        console = Console(highlight=False)
+        console.print(f"[bold]{sc.name}[/bold]: {who} decides at modelling level {level}")
+        console.print(f"  policy: {d.policy}", markup=False)
+        for other, chosen in d.modelled:
+            console.print(f"  modelled: {other} chooses {', '.join(chosen) or 'nothing'}", markup=False)
+        t = Table(show_header=True, header_style="bold")
+        t.add_column("box")
+        t.add_column("choose(box)")
+        for b, status in d.answers:
+            t.add_row(b, status)
+        console.print(t)
+        console.print(f"chosen: {d.chosen or 'none'} ({d.reason})", markup=False)
+        if not no_timing:
+            console.print(f"reasoning time: {d.seconds:.2f} s", markup=False)
+    if out_path is not None:
+        click.echo(f"wrote {out_path}", err=True)
 
 
 @arena.command("random")

@@ -1,9 +1,10 @@
-"""The commands: delp arena show|dump|random, delp simulate (through the main CLI)."""
+"""The commands: delp arena show|dump|decide|random, delp simulate (through the main CLI)."""
 
 from __future__ import annotations
 
 import json
 import re
+from pathlib import Path
 
 from click.testing import CliRunner
 
@@ -132,3 +133,46 @@ def test_simulate_bad_rules_dir(tmp_path):
 def test_simulate_needs_a_scenario():
     r = invoke("simulate")
     assert r.exit_code == 2 and "SCENARIO" in r.output
+
+
+def _expected(name: str) -> dict[str, str]:
+    """The answers a paper program states in its header (programs/paper/, from the paper's Example 3)."""
+    return _expected_in(Path(__file__).resolve().parents[2] / "programs" / "paper" / name)
+
+
+def test_decide_gives_the_papers_example3_answers_with_and_without_modelling(tmp_path):
+    # fig1c is the paper's Figure 1(c): khep1's answers are those of Example 3, alone (level 0) and
+    # modelling khep2 (level 1), where khep2's choice of box2 makes choose(box2) NO for khep1
+    r0 = invoke("arena", "decide", "fig1c", "--robot", "khep1", "--json", "--no-timing")
+    assert r0.exit_code == 0, r0.output
+    d0 = json.loads(r0.stdout)
+    assert d0["answers"] == _expected("example3_khep1.delp")
+    assert (d0["chosen"], d0["reason"], d0["modelled"]) == ("box2", "warranted", {})
+    out = tmp_path / "khep1.delp"
+    r1 = invoke("arena", "decide", "fig1c", "-r", "khep1", "--modelling-level", "1", "--json", "--no-timing", "--program", str(out))
+    d1 = json.loads(r1.stdout)
+    assert d1["answers"] == _expected("example3_khep1_modelling.delp")
+    assert d1["modelled"] == {"khep2": ["box2"]}
+    assert d1["chosen"] != "box2"
+    # the program written answers the same when queried, and states those answers in its header
+    from delp import Program, Reasoner
+
+    r = Reasoner(Program.from_files([out]))
+    assert {b: r.status(f"choose({b})").value for b in d1["answers"]} == d1["answers"]
+    assert _expected_in(out) == d1["answers"]
+    # and it is not overwritten
+    again = invoke("arena", "decide", "fig1c", "-r", "khep1", "--program", str(out))
+    assert again.exit_code == 2 and "not overwriting" in again.stderr
+
+
+def _expected_in(path: Path) -> dict[str, str]:
+    return {m[1]: m[2] for m in re.finditer(r"% expect: choose\((\w+)\) => (\w+)", path.read_text(encoding="utf-8"))}
+
+
+def test_decide_text_shows_the_table_and_the_choice():
+    r = invoke("arena", "decide", "fig1c", "--robot", "khep2", "--no-timing")
+    assert r.exit_code == 0
+    assert "khep2 decides at modelling level 0" in r.stdout
+    assert "chosen: box2 (warranted)" in r.stdout and "reasoning time" not in r.stdout
+    bad = invoke("arena", "decide", "fig1c", "--robot", "khep9")
+    assert bad.exit_code == 2 and "no robot named 'khep9'" in bad.stderr
