@@ -24,3 +24,22 @@ def test_the_arena_report_has_a_row_per_case_whose_statuses_add_up():
         assert r["over budget"] == "0" and r["chosen"].startswith("box")
     growth = [l for l in lines if l.startswith("| 0 | 6 |") or l.startswith("| 1 | 6 |")]
     assert len(growth) == 2  # the per-query table has both levels
+
+
+def test_the_quotient_bound_keeps_k_boxes_per_class_and_every_rule():
+    import quotient_bound
+
+    text = """@52 choose(X) -< diff(X, Y), pref(X, Y).
+self(khep1). robot(khep1).
+box(box1). small(box1). near(box1, store).
+box(box2). small(box2). near(box2, store).
+box(box3). small(box3). near(box3, store). far(box3, khep2).
+box(box4). big(box4).
+"""
+    text = text.replace(". ", ".\n")
+    # box1-box3 are alike (small, near the store; far from khep2, who is not self, does not count); box4
+    # is alone in its class
+    small, kept, classes = quotient_bound.truncate(text, 2)
+    assert (kept, classes) == (["box1", "box2", "box4"], 2)
+    assert "@52 choose(X) -< diff(X, Y), pref(X, Y)." in small and "self(khep1)." in small
+    assert "box3" not in small and "big(box4)." in small
