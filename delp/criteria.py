@@ -131,6 +131,8 @@ class GeneralizedSpecificity:
                     self.meter.budget.max_activation_sets,
                     "raise --max-activation-sets, or use --criterion priorities",
                 )
+            if n == 0 or count[0] > 4096:  # inside a long product, or a large computation: the clock
+                self.meter.tick_time()  # (time budget, interrupts) is read here too
 
         fam = solve(a.conclusion, rules_for, self._leaf, known, None, on_candidates)
         for l, f in known.local.items():

@@ -159,7 +159,8 @@ class Reasoner:
     # --- queries --------------------------------------------------------------------------------
     def interrupt(self) -> None:
         """Stop the query running in this reasoner: it raises `Interrupted` at its next budget check (the
-        checks that enforce the time budget, made throughout argument construction and the tree search).
+        checks that enforce the time budget, made throughout argument construction, the tree search and long
+        specificity comparisons).
         Safe to call from a signal handler or another thread; the reasoner stays usable, as after an
         exceeded budget.  A query started afterwards is not affected."""
         self.meter.interrupted = True

@@ -73,3 +73,26 @@ def test_an_interrupt_before_a_query_does_not_stop_it():
     r = Reasoner(_slow_program(4))
     r.interrupt()
     assert r.query("q2").status.value == "YES"
+
+
+def test_a_long_specificity_comparison_reads_the_clock_too():
+    # c's argument has 10^4 activation candidates: each of x1..x4 follows from any of ten facts by a
+    # strict rule.  A comparison that large checks the time budget and interrupts as it goes.
+    from delp import Interrupted
+
+    lines = ["c -< x1, x2, x3, x4.", "~c -< y1_1."]
+    for i in range(1, 5):
+        for j in range(1, 11):
+            lines += [f"x{i} <- y{i}_{j}.", f"y{i}_{j}."]
+    r = Reasoner(Program.from_text("\n".join(lines)), grounding="full")
+    (a,) = r.arguments("c")
+    (b,) = r.arguments("~c")
+    r.interrupt()  # outside a query: the flag stays set until one starts
+    with pytest.raises(Interrupted):
+        r.better(a, b)
+    fresh = Reasoner(Program.from_text("\n".join(lines)), grounding="full")
+    (a2,) = fresh.arguments("c")
+    (b2,) = fresh.arguments("~c")
+    # without the interrupt it completes: {x1, x2, x3, x4} activates c's argument and not ~c's, which needs
+    # y1_1; {y1_1} activates ~c's and not c's: neither is more specific
+    assert fresh.better(a2, b2) is False and fresh.better(b2, a2) is False
