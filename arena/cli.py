@@ -177,7 +177,7 @@ def decide(scenario, robot, boxes, robots, seed, level, fallback, tie_break, rul
       delp arena decide fig1c --robot khep1 --modelling-level 1 --program khep1.delp
       delp query khep1.delp "choose(box1)" --explain
     """
-    from .decide import FALLBACKS, Decider, Policy, _natural, header
+    from .decide import FALLBACKS, Decider, Policy, header, natural_key
 
     sc = _scenario(scenario, boxes, robots, seed)
     names = sorted(r.name for r in sc.world.robots)
@@ -208,7 +208,7 @@ def decide(scenario, robot, boxes, robots, seed, level, fallback, tie_break, rul
         t = Table(show_header=True, header_style="bold")
         t.add_column("box")
         t.add_column("choose(box)")
-        for b, status in sorted(d.answers, key=lambda a: _natural(a[0])):  # box2 before box10
+        for b, status in sorted(d.answers, key=lambda a: natural_key(a[0])):  # box2 before box10
             t.add_row(b, status)
         console.print(t)
         console.print(f"chosen: {d.chosen or 'none'} ({d.reason})", markup=False)

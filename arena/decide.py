@@ -72,7 +72,8 @@ class Policy:
 FALLBACKS = {"undecided": ("UNDECIDED",), "any": ("UNDECIDED", "NO"), "idle": ()}
 
 
-def _natural(name: str) -> tuple:
+def natural_key(name: str) -> tuple:
+    """The natural order of names: box2 before box10."""
     return tuple(int(t) if t.isdigit() else t for t in re.split(r"(\d+)", name))
 
 
@@ -90,7 +91,7 @@ def order_boxes(boxes: list[str], perception: Perception, robot: str, policy: Po
             elif k == "size":
                 out.append(SIZE_RANK.get(sizes.get(b, ""), 3))
             else:
-                out.append(_natural(b))
+                out.append(natural_key(b))
         return tuple(out)
 
     return sorted(boxes, key=key)
@@ -308,7 +309,7 @@ class Decider:
         queries = [f"choose({b})" for b in perception.boxes]
         # Modelled boxes, nearest to the deciding robot first.  If the program with all of them is rejected
         # as contradictory (the paper's rule (97) admits one selected box only), the farthest are dropped.
-        boxes = sorted({b for _, bs in modelled for b in bs}, key=lambda b: (round(perception.distance(b, robot), 9), _natural(b)))
+        boxes = sorted({b for _, bs in modelled for b in bs}, key=lambda b: (round(perception.distance(b, robot), 9), natural_key(b)))
         dropped: list[str] = []
         while True:
             keep = set(boxes[: len(boxes) - len(dropped)])
