@@ -80,6 +80,32 @@ def _random_options(f):
     return f
 
 
+decider_options = [
+    click.option("--fallback", type=click.Choice(["any", "undecided", "idle"]), default="any", show_default=True,
+                 help="No box warranted: take an UNDECIDED one, then a NO one (any); only UNDECIDED; or stay idle."),
+    click.option("--tie-break", default="distance,name", show_default=True,
+                 help="Order among equally acceptable boxes (distance, store, size, name)."),
+    click.option("--rules", "rules_dir", type=click.Path(file_okay=False), default=None,
+                 help="Directory with rules.delp and modelling.delp (default: the repository's programs/paper)."),
+    click.option("--criterion", type=click.Choice(["specificity", "priorities"]), default="specificity", show_default=True),
+    click.option("--max-tree-nodes", type=click.IntRange(1), default=50_000, show_default=True,
+                 help="Engine budget per query; an exhausted query counts as BUDGET (not warranted)."),
+]
+
+
+def _decider_options(f):
+    """The options of how robots decide (`delp arena decide`, `delp simulate`)."""
+    for o in reversed(decider_options):
+        f = o(f)
+    return f
+
+
+def _policy(tie_break: str, fallback: str):
+    from .decide import FALLBACKS, Policy
+
+    return Policy(tie_break=tuple(k.strip() for k in tie_break.split(",") if k.strip()), fallback=FALLBACKS[fallback])
+
+
 @click.group("arena", context_settings={"help_option_names": ["-h", "--help"]})
 def arena() -> None:
     """The Khepera arena of Ferretti et al.: show scenarios, dump a robot's perception, decide.
@@ -153,14 +179,7 @@ def _output(text: str, output: str, force: bool) -> Path | None:
 @_random_options
 @click.option("--modelling-level", "level", type=click.IntRange(0), default=0, show_default=True,
               help="Recursive-modelling level (0: no modelling; k: model the other robots at k-1).")
-@click.option("--fallback", type=click.Choice(["any", "undecided", "idle"]), default="any", show_default=True,
-              help="No box warranted: take an UNDECIDED one, then a NO one (any); only UNDECIDED; or stay idle.")
-@click.option("--tie-break", default="distance,name", show_default=True, help="Order among equally acceptable boxes (distance, store, size, name).")
-@click.option("--rules", "rules_dir", type=click.Path(file_okay=False), default=None,
-              help="Directory with rules.delp and modelling.delp (default: the repository's programs/paper).")
-@click.option("--criterion", type=click.Choice(["specificity", "priorities"]), default="specificity", show_default=True)
-@click.option("--max-tree-nodes", type=click.IntRange(1), default=50_000, show_default=True,
-              help="Engine budget per query; an exhausted query counts as BUDGET (not warranted).")
+@_decider_options
 @click.option("--json", "as_json", is_flag=True, help="Print the decision as JSON.")
 @click.option("--no-timing", is_flag=True, help="Leave the reasoning time out (output then depends only on the inputs).")
 @click.option("--program", "program_file", type=click.Path(dir_okay=False), default=None,
@@ -177,7 +196,7 @@ def decide(scenario, robot, boxes, robots, seed, level, fallback, tie_break, rul
       delp arena decide fig1c --robot khep1 --modelling-level 1 --program khep1.delp
       delp query khep1.delp "choose(box1)" --explain
     """
-    from .decide import FALLBACKS, Decider, Policy, header, natural_key
+    from .decide import Decider, header, natural_key
 
     sc = _scenario(scenario, boxes, robots, seed)
     names = sorted(r.name for r in sc.world.robots)
@@ -187,7 +206,7 @@ def decide(scenario, robot, boxes, robots, seed, level, fallback, tie_break, rul
     out_path = Path(program_file) if program_file else None
     if out_path is not None:
         _refuse(out_path, force, "--program")
-    policy = Policy(tie_break=tuple(k.strip() for k in tie_break.split(",") if k.strip()), fallback=FALLBACKS[fallback])
+    policy = _policy(tie_break, fallback)
     decider = Decider.from_rules(rules_dir, policy=policy, criterion=criterion, need_modelling=level > 0,
                                  max_tree_nodes=max_tree_nodes)
     frame = perceive(sc.world, sc.thresholds)
@@ -249,14 +268,7 @@ def _levels(values: tuple[str, ...]) -> tuple[tuple[str, int], ...]:
 @click.option("--robot-level", "robot_levels", multiple=True, metavar="ROBOT=K", help="Per-robot level (repeatable).")
 @click.option("--occlusion", type=click.FloatRange(0, 1), default=0.0, show_default=True, help="Probability of dropping each near/far fact.")
 @click.option("--max-steps", type=click.IntRange(0), default=20000, show_default=True, help="Step bound (0.1 s per step).")
-@click.option("--fallback", type=click.Choice(["any", "undecided", "idle"]), default="any", show_default=True,
-              help="No box warranted: take an UNDECIDED one, then a NO one (any); only UNDECIDED; or stay idle.")
-@click.option("--tie-break", default="distance,name", show_default=True, help="Order among equally acceptable boxes (distance, store, size, name).")
-@click.option("--rules", "rules_dir", type=click.Path(file_okay=False), default=None,
-              help="Directory with rules.delp and modelling.delp (default: the repository's programs/paper).")
-@click.option("--criterion", type=click.Choice(["specificity", "priorities"]), default="specificity", show_default=True)
-@click.option("--max-tree-nodes", type=click.IntRange(1), default=50_000, show_default=True,
-              help="Engine budget per query; an exhausted query counts as BUDGET (not warranted).")
+@_decider_options
 @click.option("--json", "as_json", is_flag=True, help="Print the whole result as JSON.")
 @click.option("--no-timing", is_flag=True, help="Leave wall-clock times out (output then depends only on the inputs).")
 @click.option("--svg", "svg_file", type=click.Path(dir_okay=False), default=None, help="Write an SVG picture of the run.")
@@ -272,12 +284,12 @@ def simulate(scenario, boxes, robots, seed, level, robot_levels, occlusion, max_
       delp simulate --boxes 12 --robots 3 --seed 7 --json
       delp simulate fig1c --modelling-level 1 --robot-level khep2=0
     """
-    from .decide import FALLBACKS, Policy, header
+    from .decide import header
     from .simulate import SimConfig, run
     from .svg import render_svg
 
     sc = _scenario(scenario, boxes, robots, seed)
-    policy = Policy(tie_break=tuple(k.strip() for k in tie_break.split(",") if k.strip()), fallback=FALLBACKS[fallback])
+    policy = _policy(tie_break, fallback)
     levels = _levels(robot_levels)
     names = {r.name for r in sc.world.robots}
     for n, _ in levels:
