@@ -13,6 +13,7 @@ from typing import Iterable, Sequence
 
 from .budget import no_cyclic_gc
 from .errors import DelpError, ProgramError
+from .source import DEFAULT_MAX_INPUT_BYTES, InputCap, check_text, read_file, read_stdin
 from .syntax import Include, parse_statements
 from .terms import Literal, Priority, Rule, RuleKind
 
@@ -29,39 +30,49 @@ class Program:
 
     # --- construction -------------------------------------------------------------------------
     @classmethod
-    def from_text(cls, text: str, source: str = "<string>", base_dir: str | os.PathLike | None = None) -> "Program":
-        """Parse a program; ``#include`` paths are resolved against ``base_dir`` (default: cwd)."""
+    def from_text(
+        cls,
+        text: str,
+        source: str = "<string>",
+        base_dir: str | os.PathLike | None = None,
+        max_input_bytes: int = DEFAULT_MAX_INPUT_BYTES,
+        includes: bool = True,
+    ) -> "Program":
+        """Parse a program; ``#include`` paths are resolved against ``base_dir`` (default: cwd).
+
+        ``max_input_bytes`` caps the text and every file it includes, together (`delp.source`);
+        ``includes=False`` refuses ``#include`` (no file access: a text from a request)."""
         rules: list[Rule] = []
         prios: list[Priority] = []
         base = Path(base_dir) if base_dir is not None else Path.cwd()
+        cap = InputCap(max_input_bytes)
+        check_text(text, cap, source)
         with no_cyclic_gc():
-            _expand(text, source, base, rules, prios, stack=())
+            _expand(text, source, base, rules, prios, (), cap if includes else None)
             return cls(tuple(rules), tuple(prios))
 
     @classmethod
-    def from_file(cls, path: str | os.PathLike) -> "Program":
-        return cls.from_files([path])
+    def from_file(cls, path: str | os.PathLike, max_input_bytes: int = DEFAULT_MAX_INPUT_BYTES) -> "Program":
+        return cls.from_files([path], max_input_bytes)
 
     @classmethod
-    def from_files(cls, paths: Iterable[str | os.PathLike]) -> "Program":
-        """Read and combine several files in order (``-`` reads standard input)."""
+    def from_files(
+        cls, paths: Iterable[str | os.PathLike], max_input_bytes: int = DEFAULT_MAX_INPUT_BYTES
+    ) -> "Program":
+        """Read and combine several files in order (``-`` reads standard input).  Only regular files and
+        standard input are read, ``max_input_bytes`` in all (`delp.source`)."""
         rules: list[Rule] = []
         prios: list[Priority] = []
+        cap = InputCap(max_input_bytes)
         with no_cyclic_gc():
-            return cls._read_files(paths, rules, prios)
-
-    @classmethod
-    def _read_files(cls, paths, rules: list, prios: list) -> "Program":
-        for p in paths:
-            if str(p) == "-":
-                import sys
-
-                _expand(sys.stdin.read(), "<stdin>", Path.cwd(), rules, prios, stack=())
-                continue
-            path = Path(p)
-            text = _read(path, None)
-            _expand(text, str(p), path.parent, rules, prios, stack=(path.resolve(),))
-        return cls(tuple(rules), tuple(prios))
+            for p in paths:
+                if str(p) == "-":
+                    _expand(read_stdin(cap), "<stdin>", Path.cwd(), rules, prios, (), cap)
+                    continue
+                path = Path(p)
+                text = read_file(path, cap, None, str(p))
+                _expand(text, str(p), path.parent, rules, prios, (path.resolve(),), cap)
+            return cls(tuple(rules), tuple(prios))
 
     def __add__(self, other: "Program") -> "Program":
         if not isinstance(other, Program):
@@ -95,34 +106,35 @@ class Program:
         return "\n".join(lines) + ("\n" if lines else "")
 
 
-def _read(path: Path, position) -> str:
-    try:
-        return path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ProgramError(f"cannot read {path}: no such file", position) from None
-    except IsADirectoryError:
-        raise ProgramError(f"cannot read {path}: it is a directory", position) from None
-    except UnicodeDecodeError as e:
-        raise ProgramError(f"cannot read {path}: not UTF-8 text ({e.reason} at byte {e.start})", position) from None
-    except OSError as e:
-        raise ProgramError(f"cannot read {path}: {e.strerror or e}", position) from None
+MAX_INCLUDE_DEPTH = 64  # files open in one chain of #include
 
 
-def _expand(text: str, source: str, base: Path, rules: list, prios: list, stack: tuple) -> None:
+def _expand(text: str, source: str, base: Path, rules: list, prios: list, stack: tuple, cap: InputCap | None) -> None:
+    """Parse ``text`` and expand its includes, depth first (``cap``: the bytes still allowed; None: no
+    ``#include`` allowed)."""
     for st in parse_statements(text, source):
         if isinstance(st, Include):
+            if cap is None:
+                raise ProgramError(
+                    "#include is not allowed here", st.position, hint="a text from a request may not read files"
+                )
             target = (base / st.path) if not os.path.isabs(st.path) else Path(st.path)
             resolved = target.resolve()
+            if len(stack) >= MAX_INCLUDE_DEPTH:
+                raise ProgramError(
+                    f"#include nested more than {MAX_INCLUDE_DEPTH} files deep", st.position,
+                    hint="is a chain of includes generated without end?",
+                )
             if resolved in stack:
                 raise ProgramError(f"circular #include of {st.path}", st.position)
-            sub = _read(target, st.position)
             if os.path.isabs(st.path):
                 shown = st.path
             elif source.startswith("<"):
                 shown = os.path.normpath(str(target))
             else:  # relative to the including file, as the user named it
                 shown = os.path.normpath(os.path.join(os.path.dirname(source), st.path))
-            _expand(sub, shown, target.parent, rules, prios, stack + (resolved,))
+            sub = read_file(target, cap, st.position, shown)
+            _expand(sub, shown, target.parent, rules, prios, stack + (resolved,), cap)
         elif isinstance(st, Priority):
             prios.append(st)
         else:
@@ -143,6 +155,7 @@ def _validate(p: Program) -> None:
             )
         labelled[r.label] = r
     edges: dict[str, set[str]] = {}
+    declared: dict[tuple[str, str], Priority] = {}
     for pr in p.priorities:
         for name in (pr.higher, pr.lower):
             rule = labelled.get(name)
@@ -157,12 +170,16 @@ def _validate(p: Program) -> None:
         if pr.higher == pr.lower:
             raise ProgramError(f"a rule cannot have priority over itself: @{pr.higher}", pr.position)
         edges.setdefault(pr.higher, set()).add(pr.lower)
+        declared.setdefault((pr.higher, pr.lower), pr)
     cycle = _find_cycle(edges)
     if cycle:
+        links = [declared[(a, b)] for a, b in zip(cycle, cycle[1:])]
+        last = max(links, key=lambda d: (d.position.source, d.position.line, d.position.column) if d.position else ("", 0, 0))
+        where = "; ".join(f"@{d.higher} > @{d.lower} at {d.position}" for d in links if d.position)
         raise ProgramError(
-            "the priorities form a cycle: " + " > ".join(f"@{c}" for c in cycle),
-            None,
-            hint="rule priorities must be a strict partial order",
+            "the priorities form a cycle: " + " > ".join(f"@{c}" for c in cycle) + (f" ({where})" if where else ""),
+            last.position,
+            hint="rule priorities must be a strict partial order: remove one of these declarations",
         )
 
 
