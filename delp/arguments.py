@@ -145,6 +145,8 @@ class ArgumentBase:
             self._accept,
             self.meter.add_candidates,
             self._settled,
+            self.meter.check_supports,
+            self.meter.add_supports,
         )
         # canonical order (smallest first, then by the rules' canonical keys): independent of the order
         # in which the program was grounded

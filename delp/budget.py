@@ -3,12 +3,34 @@
 from __future__ import annotations
 
 import gc
+import os
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
-from typing import Iterator
+from typing import Callable, Iterator
 
 from .errors import BudgetExceeded, Interrupted
+
+
+def _statm_reader() -> Callable[[], int] | None:
+    """A function giving the process's resident memory in bytes (Linux: /proc/self/statm), or None where
+    the platform does not tell it cheaply."""
+    try:
+        page = os.sysconf("SC_PAGE_SIZE")
+        with open("/proc/self/statm", "rb") as f:
+            int(f.read().split()[1])
+    except (OSError, ValueError, AttributeError, IndexError):
+        return None
+
+    def rss() -> int:
+        with open("/proc/self/statm", "rb") as f:
+            return int(f.read().split()[1]) * page
+
+    return rss
+
+
+resident_bytes = _statm_reader()
+MEMORY_CHECK_SECONDS = 0.005  # the resident memory is read at most this often (a read costs ~10 µs)
 
 
 @dataclass(frozen=True, slots=True)
@@ -20,7 +42,8 @@ class Budget:
     max_tree_nodes: int = 1_000_000       # dialectical-tree nodes visited per query
     max_activation_sets: int = 200_000    # activation sets built per specificity comparison
     max_ground_rules: int = 2_000_000     # ground rule instances
-    seconds: float = 60.0                 # wall-clock seconds per query
+    seconds: float = 60.0                 # wall-clock seconds per query (and for loading)
+    max_memory_mb: float = 2048.0         # MiB the resident memory may grow by during a query (or loading)
 
 
 @dataclass(slots=True)
@@ -29,6 +52,7 @@ class Meter:
 
     budget: Budget
     arguments: int = 0
+    supports: int = 0  # minimal supports settled: the arguments of every literal on the way to a query's
     candidates: int = 0
     tree_nodes: int = 0  # in the current (or last) query
     tree_nodes_total: int = 0  # over all queries
@@ -37,20 +61,45 @@ class Meter:
     # set by `Reasoner.interrupt` (a signal handler, another thread): the running query stops at its next
     # check; cleared when a query starts
     interrupted: bool = False
+    memory_base: int = 0  # resident bytes when the query (or loading) started
+    memory_peak: int = 0  # the largest growth seen over that, in bytes (statistics)
+    _memory_cap: float = field(default=float("inf"))
+    _next_memory: float = field(default=float("inf"))
 
     def start_query(self) -> None:
+        """Start the budgets of one query, or of loading: the clock, the memory baseline, interrupts."""
         self.tree_nodes = 0
         self.interrupted = False
-        self.deadline = time.monotonic() + self.budget.seconds
+        now = time.monotonic()
+        self.deadline = now + self.budget.seconds
+        if resident_bytes is not None and self.budget.max_memory_mb != float("inf"):
+            self.memory_base = resident_bytes()
+            self._memory_cap = self.budget.max_memory_mb * 1024 * 1024
+            self._next_memory = now + MEMORY_CHECK_SECONDS
 
     def stop_query(self) -> None:
         self.deadline = float("inf")
+        self._next_memory = float("inf")
 
     def tick_time(self) -> None:
+        """Check the interrupt flag, the clock and (every `MEMORY_CHECK_SECONDS`) the memory budget.
+        Called throughout grounding, argument construction, the tree search and long comparisons."""
         if self.interrupted:
             raise Interrupted()
-        if time.monotonic() > self.deadline:
+        now = time.monotonic()
+        if now > self.deadline:
             raise BudgetExceeded("seconds per query", self.budget.seconds, "raise --max-seconds, or simplify the program")
+        if now >= self._next_memory:
+            self._next_memory = now + MEMORY_CHECK_SECONDS
+            grown = resident_bytes() - self.memory_base  # type: ignore[misc]  # set only where it is known
+            if grown > self.memory_peak:
+                self.memory_peak = grown
+            if grown > self._memory_cap:
+                raise BudgetExceeded(
+                    "memory (MiB the process grew by in one query or load)",
+                    self.budget.max_memory_mb,
+                    "raise --max-memory, or bind more of the query or program",
+                )
 
     def add_arguments(self, n: int) -> None:
         self.arguments += n
@@ -58,10 +107,27 @@ class Meter:
             raise BudgetExceeded("arguments built", self.budget.max_arguments, "raise --max-arguments")
         self.tick_time()
 
+    def add_supports(self, n: int) -> None:
+        """Count the minimal supports (arguments) of literals settled on the way to a query's arguments:
+        ``max_arguments`` bounds them too, so that it bounds the work before the query's own arguments."""
+        self.supports += n
+        self.check_supports(0)
+
+    def check_supports(self, pending: int) -> None:
+        """Stop a minimization that already holds more arguments than the budget allows (``pending``:
+        those it has kept so far); read the clock."""
+        if self.supports + pending > self.budget.max_arguments:
+            raise BudgetExceeded(
+                "arguments built (counting the arguments of the literals they are built from)",
+                self.budget.max_arguments,
+                "raise --max-arguments",
+            )
+        self.tick_time()
+
     def add_candidates(self, n: int) -> None:
         self.candidates += n
         if self.candidates > self.budget.max_candidates:
-            raise BudgetExceeded("candidate argument sets examined", self.budget.max_candidates, "raise --max-arguments")
+            raise BudgetExceeded("candidate argument sets examined", self.budget.max_candidates, "raise --max-candidates")
         self.tick_time()
 
     def add_tree_node(self) -> None:

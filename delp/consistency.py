@@ -17,8 +17,9 @@ the same ``max_rules`` budget fails at the same size, loudly.
 from __future__ import annotations
 
 from .demand import _bind, _builtins_hold, _Compiled, _extend
-from .errors import BudgetExceeded
-from .grounding import Key, _key, herbrand_universe
+from typing import Callable
+
+from .grounding import Key, _key, _too_many, herbrand_universe
 from .program import Program
 from .terms import RuleKind
 
@@ -30,15 +31,19 @@ def contradictory(program: Program, max_rules: int = 2_000_000) -> bool:
     return consequences(program, max_rules)[1]
 
 
-def consequences(program: Program, max_rules: int = 2_000_000, stop: bool = True) -> tuple[dict[Key, set[tuple]], bool]:
+def consequences(
+    program: Program, max_rules: int = 2_000_000, stop: bool = True, tick: Callable[[], None] | None = None
+) -> tuple[dict[Key, set[tuple]], bool]:
     """The literals the facts and strict rules derive (key -> argument tuples of raw values), and whether
-    two of them are complementary; with ``stop``, the computation ends at the first such pair."""
+    two of them are complementary; with ``stop``, the computation ends at the first such pair.  ``tick``
+    is called as the joins go (the time budget and interrupts)."""
     universe = tuple(c.value for c in herbrand_universe(program))
     known: dict[Key, set[tuple]] = {}
     index: dict[tuple[Key, tuple[int, ...]], dict[tuple, list[tuple]]] = {}
     masks: dict[Key, list[tuple[int, ...]]] = {}
     clash = [False]
     fired: set = set()  # (rule, binding): instances, counted once each
+    steps = [0]  # completions tried (the clock is read every 4,096)
     delta: dict[Key, list[tuple]] = {}
 
     def add(key: Key, args: tuple) -> bool:
@@ -74,6 +79,9 @@ def consequences(program: Program, max_rules: int = 2_000_000, stop: bool = True
         todo = [(0, binding)]
         while todo:
             k, b = todo.pop()
+            steps[0] += 1
+            if tick is not None and not steps[0] & 4095:
+                tick()
             if k < len(free):
                 for v in universe:
                     nb = b[:]
@@ -87,9 +95,7 @@ def consequences(program: Program, max_rules: int = 2_000_000, stop: bool = True
                 continue
             fired.add(ident)
             if len(fired) > max_rules:
-                raise BudgetExceeded(
-                    "ground rule instances", max_rules, "the program grounds to too many rules; raise --max-ground-rules"
-                )
+                raise _too_many(max_rules)
             if add(plan.head_key, tuple([x if is_c else b[x] for is_c, x in plan.head])):
                 return True  # a clash, and ``stop`` (`add` records every clash)
         return False
@@ -126,7 +132,7 @@ def consequences(program: Program, max_rules: int = 2_000_000, stop: bool = True
                     seed = _bind(plan.lits[pos], args, plan.nvars)
                     if seed is None:
                         continue
-                    if _join(plan, pos, seed, current_sets, lookup, fire, cache):
+                    if _join(plan, pos, seed, current_sets, lookup, fire, cache, tick):
                         return known, True
     return known, clash[0]
 
@@ -160,7 +166,10 @@ def _steps(plan: _Compiled, pos: int, seeded: tuple[bool, ...]) -> tuple[tuple, 
     return (ready, tuple(steps)), free, tuple(pending)
 
 
-def _join(plan: _Compiled, pos: int, seed: list, current: dict[Key, set], lookup, fire, cache: dict) -> bool:
+def _join(
+    plan: _Compiled, pos: int, seed: list, current: dict[Key, set], lookup, fire, cache: dict,
+    tick: Callable[[], None] | None = None,
+) -> bool:
     """Every binding of ``plan``'s body with literal ``pos`` given by ``seed``: the literals before it
     not from the current round's delta (each instance is then found in the round of its last new
     literal); True on a contradiction."""
@@ -173,8 +182,12 @@ def _join(plan: _Compiled, pos: int, seed: list, current: dict[Key, set], lookup
         return False
     n = len(steps)
     stack = [(0, seed)]
+    count = 0
     while stack:
         k, b = stack.pop()
+        count += 1
+        if tick is not None and not count & 4095:
+            tick()
         if k == n:
             if fire(plan, b, free, last):
                 return True

@@ -48,12 +48,11 @@ rules.  No recursion: a chain of 100 000 rules is an iteration.
 
 from __future__ import annotations
 
-from typing import Any, Iterable
+from typing import Any, Callable, Iterable
 
 from .budget import no_cyclic_gc
 from .builtins import holds
-from .errors import BudgetExceeded
-from .grounding import GroundProgram, GroundRule, Key, _key, herbrand_universe, keep_instance, signatures
+from .grounding import GroundProgram, GroundRule, Key, _key, _too_many, herbrand_universe, keep_instance, signatures
 from .program import Program
 from .terms import Builtin, BuiltinOp, Const, Literal, Rule, RuleKind, Var
 
@@ -220,10 +219,15 @@ class DemandGrounder:
     """Grows ``gp`` with the relevance cone of each demanded literal (see the module docstring)."""
 
     def __init__(self, program: Program, gp: GroundProgram, max_rules: int = 2_000_000,
-                 pi: dict | None = None) -> None:
+                 pi: dict | None = None, tick: Callable[[], None] | None = None) -> None:
         """``pi``: the strict consequences of Π (`delp.consistency.consequences`), key -> argument tuples;
-        forward triggers (closure condition 3) start only from literals outside it (module docstring)."""
+        forward triggers (closure condition 3) start only from literals outside it (module docstring).
+        ``tick`` is called as the joins go (the time budget and interrupts, `delp.budget.Meter.tick_time`).
+
+        A demand stopped by an exception (a budget, an interrupt) leaves the grounder incomplete: it must
+        then be dropped (`delp.reasoner.Reasoner` builds a new one)."""
         self.gp = gp
+        self.tick = tick
         self._pi = pi or {}
         self.max_rules = max_rules
         self.universe = herbrand_universe(program)
@@ -439,9 +443,7 @@ class DemandGrounder:
     def _count(self) -> None:
         self.instances += 1
         if self.instances > self.max_rules:
-            raise BudgetExceeded(
-                "ground rule instances", self.max_rules, "the program grounds to too many rules; raise --max-ground-rules"
-            )
+            raise _too_many(self.max_rules)
 
     # --- evaluation -------------------------------------------------------------------------------
     def _run(self) -> None:
@@ -537,6 +539,11 @@ class DemandGrounder:
 
         out: list[list] = []
         last = n - 1
+        # the bindings held at once count against the instance budget as they are found (each becomes an
+        # instance, or several with free slots, unless its head is one Π settles)
+        room = self.max_rules - self.instances
+        tick = self.tick
+        steps = 0
         stack: list[list] = [[0, b0, cands(0, b0), 0]]
         while stack:
             frame = stack[-1]
@@ -545,6 +552,9 @@ class DemandGrounder:
                 stack.pop()
                 continue
             frame[3] = k + 1
+            steps += 1
+            if tick is not None and not steps & 4095:
+                tick()
             args = cl[k]
             binds = access[i][2]
             if binds:
@@ -555,6 +565,8 @@ class DemandGrounder:
                 nb = b
             if i == last:
                 out.append(nb)
+                if len(out) > room:
+                    raise _too_many(self.max_rules)
                 continue
             chk = checks[i + 1]
             if chk and not _builtins_hold(chk, nb):
@@ -571,8 +583,13 @@ class DemandGrounder:
                 self._emit(c, binding)
             return
         todo: list[tuple[int, list]] = [(0, binding)]
+        tick = self.tick
+        steps = 0
         while todo:
             k, b = todo.pop()
+            steps += 1
+            if tick is not None and not steps & 4095:
+                tick()
             if k == len(free):
                 if not last or _builtins_hold(last, b):
                     self._emit(c, b)
@@ -618,7 +635,10 @@ class DemandGrounder:
         grew = bool(pending)
         rules_src = self._rules
         first_id = len(gp.rules)  # rules of this batch may still give way to a canonical twin
-        for ri, binding, key, args in pending:
+        tick = self.tick
+        for n, (ri, binding, key, args) in enumerate(pending):
+            if tick is not None and not n & 4095:
+                tick()
             hid = self._intern(key, args)
             gp.derivable.add(hid)
             if binding is _IN_F:  # a literal of F whose instance is not kept (`_emit`)

@@ -98,4 +98,5 @@ class BudgetExceeded(DelpError):
     def __init__(self, what: str, limit: float, hint: str) -> None:
         self.what = what
         self.limit = limit
-        super().__init__(f"budget exceeded: {what} (limit {limit:g})\nhint: {hint}")
+        shown = f"{int(limit):,}" if float(limit).is_integer() and abs(limit) < 1e18 else f"{limit:g}"
+        super().__init__(f"budget exceeded: {what} (limit {shown})\nhint: {hint}")

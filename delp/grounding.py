@@ -15,6 +15,7 @@ The result is a `GroundProgram`: literals interned as integers (with their compl
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from itertools import product
 from typing import Callable, Iterator
 
 from .budget import no_cyclic_gc
@@ -285,76 +286,101 @@ class _Plan:
         self.free_vars = [v for v in rule.variables() if v not in bound]
 
 
-def _join(store: _Store, plan: _Plan, delta_pos: int, delta: dict[Key, set], old_len: dict[Key, int]) -> Iterator[dict]:
-    """Bindings of the body with literal ``delta_pos`` from the delta, earlier ones from the old part."""
-    lits, keys = plan.lits, plan.keys
-    n = len(lits)
+def _holds_all(checks: list[Builtin], binding: dict) -> bool:
+    for b in checks:
+        if not holds(b.substitute(binding)):
+            return False
+    return True
 
-    def rec(i: int, binding: dict) -> Iterator[dict]:
-        for b in plan.checks[i]:
-            if not holds(b.substitute(binding)):
-                return
-        if i == n:
-            yield binding
-            return
+
+TICK_EVERY = 4096  # join steps between two checks of the clock and of interrupts
+
+
+def _join(
+    store: _Store, plan: _Plan, delta_pos: int, delta: dict[Key, set], tick: Callable[[], None] | None = None
+) -> Iterator[dict]:
+    """Bindings of the body with literal ``delta_pos`` from the delta, earlier ones from the old part,
+    later ones from all of F; depth first, left to right.  Iterative (an explicit stack: a body of any
+    length), and ``tick`` is called every `TICK_EVERY` steps (the time budget, interrupts)."""
+    lits, keys, checks = plan.lits, plan.keys, plan.checks
+    n = len(lits)
+    if not _holds_all(checks[0], {}):
+        return
+    if n == 0:
+        yield {}
+        return
+
+    def cands(i: int, binding: dict) -> list[tuple[Const, ...]]:
         key = keys[i]
         pattern = lits[i].args
         if i == delta_pos:
-            cands = [a for a in store.candidates(key, pattern, binding) if (key, a) in delta[key]] if key in delta else []
-        elif i < delta_pos:
-            cands = [a for a in store.candidates(key, pattern, binding) if (key, a) not in delta.get(key, ())]
-        else:
-            cands = store.candidates(key, pattern, binding)
-        for args in list(cands):
-            nb = _match(pattern, args, binding)
-            if nb is not None:
-                yield from rec(i + 1, nb)
+            if key not in delta:
+                return []
+            new = delta[key]
+            return [a for a in store.candidates(key, pattern, binding) if (key, a) in new]
+        if i < delta_pos:
+            old = delta.get(key)
+            if not old:
+                return list(store.candidates(key, pattern, binding))
+            return [a for a in store.candidates(key, pattern, binding) if (key, a) not in old]
+        return list(store.candidates(key, pattern, binding))
 
-    try:
-        yield from rec(0, {})
-    finally:
-        rec = None  # type: ignore[assignment]  # the closure refers to itself: clear the cell, so the store is freed by reference counting
+    stack: list[list] = [[0, {}, cands(0, {}), 0]]
+    steps = 0
+    while stack:
+        frame = stack[-1]
+        i, binding, cl, k = frame
+        if k >= len(cl):
+            stack.pop()
+            continue
+        frame[3] = k + 1
+        steps += 1
+        if tick is not None and steps % TICK_EVERY == 0:
+            tick()
+        nb = _match(lits[i].args, cl[k], binding)
+        if nb is None or not _holds_all(checks[i + 1], nb):
+            continue
+        if i + 1 == n:
+            yield nb
+        else:
+            stack.append([i + 1, nb, cands(i + 1, nb), 0])
 
 
 def _complete(plan: _Plan, binding: dict, universe: tuple[Const, ...]) -> Iterator[dict]:
-    """Extend a binding over the variables no body literal binds (Herbrand universe)."""
+    """Extend a binding over the variables no body literal binds (Herbrand universe), in lexicographic
+    order of the universe."""
     free = plan.free_vars
     if not free:
-        for b in plan.free_builtins:
-            if not holds(b.substitute(binding)):
-                return
-        yield binding
+        if _holds_all(plan.free_builtins, binding):
+            yield binding
         return
-
-    def rec(k: int, b: dict) -> Iterator[dict]:
-        if k == len(free):
-            for bi in plan.free_builtins:
-                if not holds(bi.substitute(b)):
-                    return
-            yield b
-            return
-        v = free[k]
-        for c in universe:
-            nb = dict(b)
-            nb[v] = c
-            yield from rec(k + 1, nb)
-
-    try:
-        yield from rec(0, binding)
-    finally:
-        rec = None  # type: ignore[assignment]  # as in `_join`
+    for combo in product(universe, repeat=len(free)):
+        nb = dict(binding)
+        nb.update(zip(free, combo))
+        if _holds_all(plan.free_builtins, nb):
+            yield nb
 
 
-def ground(program: Program, max_rules: int = 2_000_000, strict_only: bool = False) -> GroundProgram:
-    """Instantiate ``program`` (see the module docstring).  Raises `BudgetExceeded` past ``max_rules``.
+def _too_many(max_rules: int) -> BudgetExceeded:
+    return BudgetExceeded(
+        "ground rule instances", max_rules, "the program grounds to too many rules; raise --max-ground-rules"
+    )
+
+
+def ground(
+    program: Program, max_rules: int = 2_000_000, strict_only: bool = False, tick: Callable[[], None] | None = None
+) -> GroundProgram:
+    """Instantiate ``program`` (see the module docstring).  Raises `BudgetExceeded` past ``max_rules``
+    instances — counted as the joins find them, so that no join holds more than the budget allows — and
+    ``tick`` (the time budget, interrupts: `delp.budget.Meter.tick_time`) is called as the joins go.
 
     ``strict_only``: ground Π alone (facts and strict rules, over the whole program's constants), for
     the check that Π is non-contradictory."""
     with no_cyclic_gc():
-        return _ground(program, max_rules, strict_only)
+        return _ground(program, max_rules, strict_only, tick)
 
 
-def _ground(program: Program, max_rules: int, strict_only: bool) -> GroundProgram:
+def _ground(program: Program, max_rules: int, strict_only: bool, tick: Callable[[], None] | None) -> GroundProgram:
     gp = GroundProgram()
     universe = herbrand_universe(program)
     gp.universe = universe
@@ -373,18 +399,29 @@ def _ground(program: Program, max_rules: int, strict_only: bool) -> GroundProgra
         if store.add(key, head.args):  # type: ignore[arg-type]  # an instance's head is ground
             delta.setdefault(key, set()).add((key, head.args))
         instances.append((plan, binding, head))
-        if len(instances) > max_rules:
-            raise BudgetExceeded(
-                "ground rule instances", max_rules, "the program grounds to too many rules; raise --max-ground-rules"
-            )
+        n = len(instances)
+        if n > max_rules:
+            raise _too_many(max_rules)
+        if tick is not None and not n % TICK_EVERY:
+            tick()
+
+    def join(plan: _Plan, delta_pos: int, current: dict[Key, set]) -> list[dict]:
+        """Every instance of ``plan`` the join finds, completed, before any is emitted (F does not grow
+        under a join); counted against the budget as they are found."""
+        room = max_rules - len(instances)
+        found: list[dict] = []
+        for binding in _join(store, plan, delta_pos, current, tick):
+            for full in _complete(plan, binding, universe):
+                found.append(full)
+                if len(found) > room:
+                    raise _too_many(max_rules)
+        return found
 
     # Rules with no body literal (facts, presumptions, rules with only built-ins) fire once.
     for plan in plans:
         if not plan.lits:
-            for b in _complete(plan, {}, universe):
-                ok = all(holds(x.substitute(b)) for x in plan.checks[0])
-                if ok:
-                    emit(plan, b)
+            for b in join(plan, -1, {}):
+                emit(plan, b)
     by_key: dict[Key, list[tuple[_Plan, int]]] = {}
     for plan in plans:
         for i, k in enumerate(plan.keys):
@@ -401,14 +438,17 @@ def _ground(program: Program, max_rules: int, strict_only: bool) -> GroundProgra
                     touched.append((plan, i))
         touched.sort(key=lambda t: (t[0].index, t[1]))
         for plan, i in touched:
-            for binding in list(_join(store, plan, i, current, {})):
-                for full in _complete(plan, binding, universe):
-                    emit(plan, full)
+            for full in join(plan, i, current):
+                emit(plan, full)
 
     # Intern literals: facts and F in derivation order, then build ground rules.
-    for _plan, _binding, head in instances:
+    for n, (_plan, _binding, head) in enumerate(instances):
+        if tick is not None and not n % TICK_EVERY:
+            tick()
         gp.intern(head)
-    for plan, binding, head in instances:
+    for n, (plan, binding, head) in enumerate(instances):
+        if tick is not None and not n % TICK_EVERY:
+            tick()
         rule = plan.rule
         body_lits = []
         ground_lits = {}

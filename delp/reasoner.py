@@ -74,29 +74,55 @@ class Reasoner:
         self.program = program
         self.budget = budget or Budget()
         self.meter = Meter(self.budget)
+        self.criterion_name = criterion
         self._grounder: DemandGrounder | None = None
+        self._pi: dict | None = None
         self._full: GroundProgram | None = None
         full: GroundProgram | None = None
-        if grounding == "full":
-            full = ground(program, self.budget.max_ground_rules)
-        elif grounding == "auto":
-            try:
-                full = ground(program, min(AUTO_FULL_LIMIT, self.budget.max_ground_rules))
-            except BudgetExceeded:
-                full = None  # too large to ground whole: on demand
-        self.grounding = "full" if full is not None else "demand"
-        if full is not None:
-            self.gp: GroundProgram = full
-            self.closure = Closure(self.gp)
-            self._check_pi(self.closure)
-        else:
-            # Π must be non-contradictory as a whole, whatever the queries reach; checked without a ground
-            # program (delp.consistency), which is built only to explain a contradiction
-            pi, clash = consequences(program, self.budget.max_ground_rules)
-            if clash:
-                raise ContradictoryStrictPart(lambda: self._pi_contradiction(program))
+        tick = self.meter.tick_time
+        self.meter.start_query()  # loading has the time budget of one query, and can be interrupted
+        try:
+            if grounding == "full":
+                full = ground(program, self.budget.max_ground_rules, tick=tick)
+            elif grounding == "auto":
+                try:
+                    full = ground(program, min(AUTO_FULL_LIMIT, self.budget.max_ground_rules), tick=tick)
+                except BudgetExceeded as e:
+                    if e.what != "ground rule instances":
+                        raise
+                    full = None  # too large to ground whole: on demand
+            self.grounding = "full" if full is not None else "demand"
+            if full is not None:
+                self.gp: GroundProgram = full
+                self.closure = Closure(self.gp)
+                self._check_pi(self.closure)
+            else:
+                # Π must be non-contradictory as a whole, whatever the queries reach; checked without a
+                # ground program (delp.consistency), which is built only to explain a contradiction
+                pi, clash = consequences(program, self.budget.max_ground_rules, tick=tick)
+                if clash:
+                    raise ContradictoryStrictPart(lambda: self._pi_contradiction(program))
+                self._pi = pi
+        finally:
+            self.meter.stop_query()
+        self.ground_seconds = 0.0  # time spent in demand-driven grounding (statistics)
+        self.resets = 0  # times a cut-short demand made the engine start afresh (statistics)
+        self.symmetric_answers = 0  # `status` calls answered through a symmetry (statistics)
+        self.twin_roots = 0  # roots of plain queries marked defeated through a symmetry (statistics)
+        self.orbit_skips = 0  # defeaters of plain queries settled as images of earlier ones (statistics)
+        self._start_engine()
+
+    def _start_engine(self) -> None:
+        """The query side of the engine, empty: arguments, conflicts, the criterion, the dialectic and
+        their memos (with demand grounding, a new grounder and an empty ground program).  Called when
+        loading, and again when a demand was cut short (a budget, an interrupt) and left the ground program
+        incomplete, so that no later query can see a part of a cone."""
+        program, criterion = self.program, self.criterion_name
+        if self.grounding == "demand":
             self.gp = GroundProgram()
-            self._grounder = DemandGrounder(program, self.gp, self.budget.max_ground_rules, pi)
+            self._grounder = DemandGrounder(
+                program, self.gp, self.budget.max_ground_rules, self._pi, tick=self.meter.tick_time
+            )
             self.closure = Closure(self.gp)
         self.args = ArgumentBase(self.gp, self.closure, self.meter)
         self.conflicts = Conflicts(self.gp, self.closure, self.args)
@@ -106,16 +132,11 @@ class Reasoner:
         else:
             pairs = [(p.higher, p.lower) for p in program.priorities]
             self.criterion = RulePriority(self.gp, transitive_priorities(pairs), self.meter)
-        self.criterion_name = criterion
         self.dialectic = Dialectic(self.args, self.conflicts, self.criterion, self.closure, self.meter)
-        self.ground_seconds = 0.0  # time spent in demand-driven grounding (statistics)
         self._public: dict[int, Argument] = {}
         self._statuses: dict[Literal, Status] = {}  # every status known: searched, or read off by symmetry
         self._searched: dict[tuple, list[Literal]] = {}  # (predicate, arity, negated) -> queries searched
         self._symmetry: Symmetry | None = None
-        self.symmetric_answers = 0  # `status` calls answered through a symmetry (statistics)
-        self.twin_roots = 0  # roots of plain queries marked defeated through a symmetry (statistics)
-        self.orbit_skips = 0  # defeaters of plain queries settled as images of earlier ones (statistics)
         self._twin_memo: dict = {}  # per argument: its shape and constants (`Twins`), shared by queries
         self._plain: dict[tuple[Literal, bool], Answer] = {}  # answers of plain queries (no trees), memoized
         self.universe = tuple(sorted(self.gp.universe, key=natural_key))
@@ -125,11 +146,18 @@ class Reasoner:
         if self._grounder is None:
             return
         t = time.perf_counter()
-        if self._grounder.demand((lit,)):
-            self.closure.sync()
-            self.args.sync()
-            self.criterion.sync()
-        self.ground_seconds += time.perf_counter() - t
+        try:
+            if self._grounder.demand((lit,)):
+                self.closure.sync()
+                self.args.sync()
+                self.criterion.sync()
+        except BaseException:
+            # a budget, an interrupt, Ctrl-C: the ground program holds part of a cone; start afresh
+            self.resets += 1
+            self._start_engine()
+            raise
+        finally:
+            self.ground_seconds += time.perf_counter() - t
 
     def full_ground(self) -> GroundProgram:
         """The whole ground program (as `delp ground` lists it), whatever the grounding mode."""
@@ -343,14 +371,23 @@ class Reasoner:
             return ()
         return tuple(self.public(a) for a in self.args.arguments(lid))
 
+    def _own(self, argument: Argument) -> Arg:
+        """The engine's argument behind a public one this reasoner gave out."""
+        if self._public.get(argument.key) is not argument:
+            raise QueryError(
+                f"argument A{argument.key} was not given out by this reasoner, or was given out before it "
+                "started afresh (after a query cut short by a budget or an interrupt): ask the query again"
+            )
+        return self.args.all[argument.key]
+
     def defeaters(self, argument: Argument) -> tuple[tuple[Argument, str, Argument], ...]:
         """(defeater, kind, attacked sub-argument) for an argument of this reasoner."""
-        a = self.args.all[argument.key]
+        a = self._own(argument)
         return tuple((self.public(d.attacker), d.kind.value, self.public(d.sub)) for d in self.dialectic.defeaters(a))
 
     def non_defeaters(self, argument: Argument) -> tuple[NonDefeat, ...]:
         """Counter-arguments of ``argument`` that are not defeaters (the attacked sub-argument is better)."""
-        a = self.args.all[argument.key]
+        a = self._own(argument)
         return tuple(NonDefeat(self.public(n.attacker), self.public(n.sub)) for n in self.dialectic.non_defeaters(a))
 
     def non_defeaters_in(self, answers: Iterable[Answer]) -> dict[Argument, tuple[NonDefeat, ...]]:
@@ -367,7 +404,7 @@ class Reasoner:
         return out
 
     def better(self, a: Argument, b: Argument) -> bool:
-        return self.criterion.better(self.args.all[a.key], self.args.all[b.key])
+        return self.criterion.better(self._own(a), self._own(b))
 
     # --- public views ---------------------------------------------------------------------------
     def public(self, a: Arg) -> Argument:

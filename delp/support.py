@@ -82,9 +82,16 @@ class Memo(Protocol):
 RulesFor = Callable[[int], Sequence[tuple[Sequence[int], int | None]]]
 
 
-def minimize(sets: Iterable) -> Family:
+Tick = Callable[[int], None]
+TICK_SETS = 64  # candidate sets between two calls of a `Tick` in `minimize`
+
+
+def minimize(sets: Iterable, tick: Tick | None = None) -> Family:
     """The ⊆-minimal sets of ``sets``, deduplicated, in a canonical order (size, then sorted members).
-    A single candidate is returned as it is (a `Union` stays unflattened)."""
+    A single candidate is returned as it is (a `Union` stays unflattened).
+
+    ``tick(kept)`` is called every `TICK_SETS` candidates with the number of minimal sets kept so far,
+    so that a budget (sets kept, time, interrupts) stops a long minimization while it runs."""
     sets = list(sets)
     if len(sets) == 1:
         return (sets[0],)
@@ -97,7 +104,9 @@ def minimize(sets: Iterable) -> Family:
     out: list[frozenset[int]] = []
     # the minimal sets kept so far, by their least member: a kept m ⊆ s has its least member in s
     by_least: dict[int, list[frozenset[int]]] = {}
-    for s in uniq:
+    for k, s in enumerate(uniq):
+        if tick is not None and not k % TICK_SETS:
+            tick(len(out))
         if not any(m <= s for x in s for m in by_least.get(x, ())):
             out.append(s)
             by_least.setdefault(min(s), []).append(s)
@@ -112,6 +121,8 @@ def solve(
     accept: Callable[[int, frozenset[int], int | None, tuple], bool] | None = None,
     on_candidates: Callable[[int], None] | None = None,
     settled: Callable[[int], bool] | None = None,
+    tick: Tick | None = None,
+    on_settled: Callable[[int], None] | None = None,
 ) -> Family:
     """Compute ``fam(target)``, storing every family it settles in ``known`` (the memo).
 
@@ -120,6 +131,10 @@ def solve(
 
     ``settled(l)`` may declare a literal's family final without exploring its rules (e.g. a literal of the
     base, whose only minimal support is the empty set).
+
+    Budgets: ``on_candidates(n)`` is told of the candidates of each rule before they are built;
+    ``tick(kept)`` is called as long minimizations go (`minimize`); ``on_settled(n)`` is told of the
+    members of the families of each component as it is settled.
     """
     if target in known:
         return known[target]
@@ -176,7 +191,7 @@ def solve(
                 comp.append(x)
                 if x == node:
                     break
-            _settle(comp, rules_for, leaf, known, accept, on_candidates, settled)
+            _settle(comp, rules_for, leaf, known, accept, on_candidates, settled, tick, on_settled)
     return known[target]
 
 
@@ -187,7 +202,7 @@ def _size(x) -> int:
     return x.size if type(x) is Union else len(x)
 
 
-def _settle(comp, rules_for, leaf, known, accept, on_candidates, settled) -> None:
+def _settle(comp, rules_for, leaf, known, accept, on_candidates, settled, tick=None, on_settled=None) -> None:
     members = set(comp)
     current: dict[int, Family] = {l: () for l in comp}
     cyclic = len(comp) > 1 or any(
@@ -242,10 +257,12 @@ def _settle(comp, rules_for, leaf, known, accept, on_candidates, settled) -> Non
                                 s = Union(s, (), len(s))
                         if accept is None or accept(l, s, tok, combo):
                             cands.append(s)
-            fam = minimize(cands)
+            fam = minimize(cands, tick)
             if fam != current[l]:
                 current[l] = fam
                 changed = True
         if not changed or not cyclic:
             break
+    if on_settled is not None:
+        on_settled(sum(len(f) for f in current.values()))
     known.update(current)

@@ -18,8 +18,9 @@ EX2 = PROGRAMS / "paper" / "example2.delp"
     ],
 )
 def test_each_budget_raises(budget, what):
-    r = Reasoner(Program.from_files([EX2]), budget=budget)
+    # (a time budget of 0 s already stops the loading: it is bounded by the same budget)
     with pytest.raises(BudgetExceeded) as e:
+        r = Reasoner(Program.from_files([EX2]), budget=budget)
         r.query("choose(box1)")
     assert what in str(e.value) and "budget exceeded" in str(e.value) and "hint:" in str(e.value)
     assert e.value.exit_code == 3

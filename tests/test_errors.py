@@ -81,4 +81,4 @@ def test_loading_a_contradictory_program_raises_with_both_derivations():
 def test_a_budget_error_names_the_budget_its_limit_and_what_to_do():
     e = BudgetExceeded("tree nodes in one query", 1000, "raise --max-tree-nodes")
     assert (e.what, e.limit, e.exit_code) == ("tree nodes in one query", 1000, 3)
-    assert str(e) == "budget exceeded: tree nodes in one query (limit 1000)\nhint: raise --max-tree-nodes"
+    assert str(e) == "budget exceeded: tree nodes in one query (limit 1,000)\nhint: raise --max-tree-nodes"
