@@ -1,7 +1,8 @@
 """The `delp` command line (click).  A thin layer: load, ask the engine, hand the results to `present`.
 
 Exit codes: 0 the queries were answered (whatever the answers); 1 a bad program, query or file;
-2 bad usage; 3 a budget was exceeded (no answer is given rather than a partial one).
+2 bad usage; 3 a budget was exceeded (no answer is given rather than a partial one); 70 an internal
+error (a bug: please report it); 130 interrupted (Ctrl-C); 141 the output pipe was closed.
 """
 
 from __future__ import annotations
@@ -10,16 +11,39 @@ import importlib
 import os
 import sys
 import time
-from typing import Sequence
+from dataclasses import dataclass
+from typing import Any, Sequence
 
 import click
 from rich.console import Console
 
-from delp import Budget, DelpError, Program, Reasoner, no_cyclic_gc
+from delp import Answer, Budget, DelpError, Literal, Program, Reasoner, no_cyclic_gc
+from delp.source import DEFAULT_MAX_INPUT_BYTES
 
 from . import present
+from .options import Limits, budget_options, limit_options
 
 CRITERIA = ["specificity", "priorities"]
+EXIT_INTERNAL = 70  # EX_SOFTWARE (sysexits.h)
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, as a shell reports a process ended by Ctrl-C
+EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE
+
+
+class _PipeClosed(Exception):
+    """The reader of standard output went away (``delp query ... | head``)."""
+
+
+class _CtrlC(Exception):
+    """Ctrl-C while a command ran."""
+
+
+class _Console(Console):
+    """rich's console, with a closed output pipe reported to `main` (rich itself exits with 1, the code
+    of a bad program)."""
+
+    def on_broken_pipe(self) -> None:
+        self.quiet = True
+        raise _PipeClosed()
 
 
 class LazyGroup(click.Group):
@@ -30,6 +54,14 @@ class LazyGroup(click.Group):
         "arena": ("delp.arena.cli", "arena"),
         "simulate": ("delp.arena.cli", "simulate"),
     }
+
+    def invoke(self, ctx):
+        try:
+            return super().invoke(ctx)
+        except BrokenPipeError:  # not click's own handling (exit 1, the code of a bad program): `main`'s
+            raise _PipeClosed() from None
+        except KeyboardInterrupt:  # not click's (a blank line, then "Aborted!" and exit 1): `main`'s
+            raise _CtrlC() from None
 
     def list_commands(self, ctx):
         return sorted(set(super().list_commands(ctx)) | set(self.lazy))
@@ -42,16 +74,6 @@ class LazyGroup(click.Group):
             except (ImportError, AttributeError) as e:  # pragma: no cover - packaging error
                 raise click.ClickException(f"the '{name}' command is not available: {e}")
         return super().get_command(ctx, name)
-
-
-def budget_options(f):
-    f = click.option("--max-seconds", type=click.FloatRange(min=0, min_open=True), default=60.0, show_default=True,
-                     help="Wall-clock budget per query ('inf': none).")(f)
-    f = click.option("--max-tree-nodes", type=click.IntRange(min=1), default=1_000_000, show_default=True,
-                     help="Dialectical-tree nodes per query.")(f)
-    f = click.option("--max-arguments", type=click.IntRange(min=1), default=200_000, show_default=True,
-                     help="Arguments built in all.")(f)
-    return f
 
 
 def program_options(f):
@@ -74,20 +96,21 @@ def program_options(f):
 
 
 def make_budget(max_arguments: int, max_tree_nodes: int, max_seconds: float) -> Budget:
+    """A `Budget` with the three most used limits (the others at their defaults)."""
     return Budget(max_arguments=max_arguments, max_tree_nodes=max_tree_nodes, seconds=max_seconds)
 
 
-def load_program(file: str, includes: Sequence[str]) -> Program:
-    return Program.from_files([file, *includes])
+def load_program(file: str, includes: Sequence[str], max_input_bytes: int = DEFAULT_MAX_INPUT_BYTES) -> Program:
+    return Program.from_files([file, *includes], max_input_bytes)
 
 
 def load_reasoner(
-    file: str, includes: Sequence[str], criterion: str, grounding: str = "demand"
+    file: str, includes: Sequence[str], criterion: str, limits: Limits, grounding: str = "demand"
 ) -> tuple[Program, Reasoner]:
     """Load, ground and check, or report the error and exit."""
     try:
-        prog = load_program(file, includes)
-        return prog, Reasoner(prog, criterion, grounding=grounding)
+        prog = load_program(file, includes, limits.max_input_bytes)
+        return prog, Reasoner(prog, criterion, limits.budget, grounding=grounding)
     except DelpError as e:
         fail(e)
         raise  # unreachable: fail() exits
@@ -100,7 +123,7 @@ def make_console(ascii_only: bool, width: int | None) -> tuple[Console, bool]:
             present.SYMBOLS.encode(enc)
         except (UnicodeEncodeError, LookupError):
             ascii_only = True
-    console = Console(width=width, highlight=False, soft_wrap=False, emoji=False)
+    console = _Console(width=width, highlight=False, soft_wrap=False, emoji=False)
     return console, ascii_only
 
 
@@ -159,8 +182,8 @@ def cli() -> None:
     help="After the answers, print to standard error where the time went and what the engine built "
     "(ground rules, arguments, comparisons, tree nodes).",
 )
-@budget_options
-def query(file, queries, includes, criterion, as_json, fmt, explain, full, lines, derivation, why_not, ascii_only, width, grounding, stats, max_arguments, max_tree_nodes, max_seconds):
+@limit_options
+def query(**kwargs: Any) -> None:
     """Answer each QUERY about the program in FILE: YES, NO, UNDECIDED or UNKNOWN.
 
     A query with variables (choose(X)) is answered for each ground instance over the program's constants.
@@ -173,16 +196,15 @@ def query(file, queries, includes, criterion, as_json, fmt, explain, full, lines
       delp query programs/paper/example1.delp "choose(box1)" --explain --format json > tree.json
       delp query programs/paper/example1.delp "choose(box1)" --format dot | dot -Tsvg > tree.svg
     """
-    fmt = fmt or ("json" if as_json else "text")
-    explain = explain or lines or derivation or why_not
+    o = QueryOptions.from_click(kwargs)
     clock = [time.perf_counter()]
     try:
-        prog = load_program(file, includes)
+        prog = load_program(o.file, o.includes, o.limits.max_input_bytes)
         clock.append(time.perf_counter())
-        r = Reasoner(prog, criterion, make_budget(max_arguments, max_tree_nodes, max_seconds), grounding=grounding)
+        r = Reasoner(prog, o.criterion, o.limits.budget, grounding=o.grounding)
         clock.append(time.perf_counter())
-        parsed = [(q, r.parse(q)) for q in queries]
-        if fmt == "text" and not explain:
+        parsed = [(q, r.parse(q)) for q in o.queries]
+        if o.fmt == "text" and not o.explain:
             # statuses alone: `Reasoner.status` may read them off symmetric queries (docs/api.md)
             with no_cyclic_gc():
                 lines_out = [
@@ -191,28 +213,56 @@ def query(file, queries, includes, criterion, as_json, fmt, explain, full, lines
                     for l in ([lit] if lit.is_ground else r.instances(lit))
                 ]
             clock.append(time.perf_counter())
-            console, ascii_only = make_console(ascii_only, width)
+            console, _ascii = make_console(o.ascii_only, o.width)
             for line in lines_out:
                 console.print(line, markup=False, soft_wrap=True)
-            if stats:
+            if o.stats:
                 _stats(r, clock)
             return
-        want_trees = explain or fmt == "dot"
-        results = []
+        want_trees = o.explain or o.fmt == "dot"
+        results: list[tuple[str, Literal | None, list[Answer]]] = []
         for text, lit in parsed:
             if lit.is_ground:
-                results.append((text, None, [r.query(lit, full=full, explain=want_trees)]))
+                results.append((text, None, [r.query(lit, full=o.full, explain=want_trees)]))
             else:
-                results.append((text, lit, r.query_instances(lit, full=full, explain=want_trees)))
+                results.append((text, lit, r.query_instances(lit, full=o.full, explain=want_trees)))
         every = [a for _, _, ans in results for a in ans]
-        nd = r.non_defeaters_in(every) if explain and (fmt == "json" or why_not) else None
+        nd = r.non_defeaters_in(every) if o.explain and (o.fmt == "json" or o.why_not) else None
         clock.append(time.perf_counter())
     except DelpError as e:
         fail(e)
         return
-    _show(results, every, nd, prog, fmt, explain, derivation, lines, why_not, ascii_only, width, r.criterion_name)
-    if stats:
+    _show(results, every, nd, prog, o, r.criterion_name)
+    if o.stats:
         _stats(r, clock)
+
+
+@dataclass(frozen=True, slots=True)
+class QueryOptions:
+    """What `delp query` was asked: one object instead of a long parameter list."""
+
+    file: str
+    queries: tuple[str, ...]
+    includes: tuple[str, ...]
+    criterion: str
+    fmt: str  # text, json, dot
+    explain: bool  # --explain, or an option that implies it
+    full: bool
+    lines: bool
+    derivation: bool
+    why_not: bool
+    ascii_only: bool
+    width: int | None
+    grounding: str
+    stats: bool
+    limits: Limits
+
+    @classmethod
+    def from_click(cls, kw: dict[str, Any]) -> "QueryOptions":
+        fmt = kw.pop("fmt") or ("json" if kw.pop("as_json") else "text")
+        kw.pop("as_json", None)
+        explain = kw.pop("explain") or kw["lines"] or kw["derivation"] or kw["why_not"]
+        return cls(fmt=fmt, explain=explain, queries=tuple(kw.pop("queries")), includes=tuple(kw.pop("includes")), **kw)
 
 
 def _stats(r: Reasoner, clock: list[float]) -> None:
@@ -222,8 +272,9 @@ def _stats(r: Reasoner, clock: list[float]) -> None:
     click.echo(present.stats_text(seconds, r.stats(), r.grounding), err=True)
 
 
-def _show(results, every, nd, prog, fmt, explain, derivation, lines, why_not, ascii_only, width, criterion) -> None:
+def _show(results, every, nd, prog: Program, o: QueryOptions, criterion: str) -> None:
     """Print the answers of `query` (with their explanations) in the chosen format."""
+    fmt, explain, derivation, lines, why_not = o.fmt, o.explain, o.derivation, o.lines, o.why_not
     labels = prog.fact_labels() if derivation else None
     namer = present.Namer()
     if fmt == "json":
@@ -244,9 +295,9 @@ def _show(results, every, nd, prog, fmt, explain, derivation, lines, why_not, as
         click.echo(present.results_json(out, namer, explain, derivation=derivation, fact_labels=labels), nl=False)
         return
     if fmt == "dot":
-        click.echo(present.answers_dot(every, namer, ascii_only=ascii_only), nl=False)
+        click.echo(present.answers_dot(every, namer, ascii_only=o.ascii_only), nl=False)
         return
-    console, ascii_only = make_console(ascii_only, width)
+    console, ascii_only = make_console(o.ascii_only, o.width)
     if explain:
         namer.visit_answers(every, rejected=why_not, not_defeaters=nd if why_not else None)
     first = True
@@ -285,9 +336,10 @@ def _summary(answers) -> dict:
 @cli.command()
 @click.argument("file", type=str)
 @program_options
-def check(file, includes, criterion):
+@limit_options
+def check(file, includes, criterion, limits: Limits):
     """Parse, ground and check the program in FILE; print its counts."""
-    prog, r = load_reasoner(file, includes, criterion, grounding="full")
+    prog, r = load_reasoner(file, includes, criterion, limits, grounding="full")
     gp = r.gp
     s = r.stats()
     rows = [
@@ -311,9 +363,10 @@ def check(file, includes, criterion):
 @cli.command("ground")
 @click.argument("file", type=str)
 @program_options
-def ground_cmd(file, includes, criterion):
+@limit_options
+def ground_cmd(file, includes, criterion, limits: Limits):
     """Print the relevant ground program of FILE (facts, strict rules, defeasible rules)."""
-    _, r = load_reasoner(file, includes, criterion, grounding="full")
+    _, r = load_reasoner(file, includes, criterion, limits, grounding="full")
     click.echo(present.ground_program_text(r.gp), nl=False)
 
 
@@ -328,15 +381,16 @@ def ground_cmd(file, includes, criterion):
 @click.option("--defeaters", is_flag=True, help="Also list each argument's defeaters, and its counter-arguments that are not defeaters.")
 @click.option("--ascii", "ascii_only", is_flag=True, help="Draw with ASCII only.")
 @click.option("--width", type=click.IntRange(min=20), default=None, help="Output width (default: the terminal's).")
-def args(file, literal, includes, criterion, as_json, fmt, derivation, defeaters, ascii_only, width):
+@limit_options
+def args(file, literal, includes, criterion, as_json, fmt, derivation, defeaters, ascii_only, width, limits: Limits):
     """List the arguments for LITERAL in the program FILE, as in the paper: rules, labels, conclusion.
 
     A literal with variables lists the arguments of each ground instance that has some.
     """
     fmt = fmt or ("json" if as_json else "text")
     try:
-        prog = load_program(file, includes)
-        r = Reasoner(prog, criterion)
+        prog = load_program(file, includes, limits.max_input_bytes)
+        r = Reasoner(prog, criterion, limits.budget)
         lits = [r.parse(literal)]
         variables = not lits[0].is_ground
         if variables:
@@ -378,21 +432,49 @@ def args(file, literal, includes, criterion, as_json, fmt, derivation, defeaters
 
 
 def main(argv: Sequence[str] | None = None) -> None:
+    """The `delp` entry point: every way a command can end becomes one exit code and, on failure, one
+    message on standard error, never a traceback (``DELP_DEBUG=1`` shows it for internal errors)."""
     try:
-        cli.main(args=list(argv) if argv is not None else None, prog_name="delp", standalone_mode=True)
-    except KeyboardInterrupt:
-        click.echo("interrupted", err=True)
-        sys.exit(130)
-    except DelpError as e:  # pragma: no cover - commands catch their own
+        code = cli.main(args=list(argv) if argv is not None else None, prog_name="delp", standalone_mode=False)
+    except (KeyboardInterrupt, click.exceptions.Abort, _CtrlC):
+        _quietly(lambda: click.echo("interrupted", err=True))
+        sys.exit(EXIT_INTERRUPTED)
+    except click.ClickException as e:  # bad usage: click's message, exit 2
+        e.show()
+        sys.exit(e.exit_code)
+    except DelpError as e:  # commands catch their own; Interrupted (130) may come from anywhere
         fail(e)
-    except RecursionError:  # pragma: no cover
+    except (BrokenPipeError, _PipeClosed):  # `delp query ... | head`: the reader left; say nothing more
+        _stdout_to_devnull()
+        sys.exit(EXIT_BROKEN_PIPE)
+    except RecursionError:  # pragma: no cover - no recursion depends on the input (docs/cli.md)
+        if os.environ.get("DELP_DEBUG"):
+            raise
         click.echo("internal error: recursion limit reached (please report this program)", err=True)
-        sys.exit(70)
+        sys.exit(EXIT_INTERNAL)
     except Exception as e:  # pragma: no cover - a bug: never show a traceback unless asked
         if os.environ.get("DELP_DEBUG"):
             raise
         click.echo(f"internal error: {type(e).__name__}: {e}\n(set DELP_DEBUG=1 for a traceback; please report it)", err=True)
-        sys.exit(70)
+        sys.exit(EXIT_INTERNAL)
+    sys.exit(code if isinstance(code, int) else 0)
+
+
+def _quietly(f) -> None:
+    try:
+        f()
+    except OSError:  # pragma: no cover - standard error closed
+        pass
+
+
+def _stdout_to_devnull() -> None:
+    """After a broken pipe, point standard output at /dev/null so that the interpreter's final flush
+    does not fail again (the Python documentation's recipe, `signal` module)."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):  # pragma: no cover
+        pass
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -57,7 +57,7 @@ from delp import (
 from delp import __version__
 
 from . import present
-from .main import CRITERIA, budget_options, make_budget, make_console
+from .main import CRITERIA, budget_options, make_console
 
 HISTORY_ENV = "DELP_HISTORY_FILE"
 HISTORY_LIMIT = 10_000  # entries kept in the history file: older ones are dropped when a session starts
@@ -1225,7 +1225,7 @@ def _banner(session: Session) -> None:
 )
 @click.option("--ascii", "ascii_only", is_flag=True, help="Draw with ASCII only.")
 @budget_options
-def repl_command(files, criterion, ascii_only, max_arguments, max_tree_nodes, max_seconds):
+def repl_command(files, criterion, ascii_only, limits):
     """An interactive session over the program in FILE(s) (combined in order).
 
     \b
@@ -1239,7 +1239,7 @@ def repl_command(files, criterion, ascii_only, max_arguments, max_tree_nodes, ma
     interactive = sys.stdin.isatty() and sys.stdout.isatty()
     session = Session(
         criterion=criterion,
-        budget=make_budget(max_arguments, max_tree_nodes, max_seconds),
+        budget=limits.budget,
         ascii_only=ascii_only,
         interactive=interactive,
     )
