@@ -25,4 +25,25 @@ class ArenaError(DelpError):
         return ": ".join(parts + [self.message])
 
     def with_source(self, source: str) -> "ArenaError":
-        return ArenaError(self.message, self.field, source)
+        return type(self)(self.message, self.field, source)
+
+
+class ArenaInputError(ArenaError):
+    """A scenario file that cannot be read: missing, not a regular file (a directory, FIFO, device or
+    socket), larger than the input cap, or not UTF-8 (``FILE:LINE:COLUMN: not UTF-8 text: ...``).
+
+    Exit code 1, as for every file delp cannot read (docs/cli.md); a scenario that reads but is wrong is
+    an `ArenaError` (exit code 2).  ``hint``, if any, is shown on a second line."""
+
+    exit_code = 1
+
+    def __init__(self, message: str, field: str | None = None, source: str | None = None,
+                 hint: str | None = None) -> None:
+        self.hint = hint
+        super().__init__(message, field, source)
+
+    def _render(self) -> str:
+        return super()._render() + (f"\nhint: {self.hint}" if self.hint else "")
+
+    def with_source(self, source: str) -> "ArenaError":
+        return ArenaInputError(self.message, self.field, source, self.hint)

@@ -26,13 +26,17 @@ Schema (docs/arena.md has the full description)::
 from __future__ import annotations
 
 import math
+import os
 import random
 import re
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from .errors import ArenaError
+from delp.errors import ProgramError
+from delp.source import DEFAULT_MAX_INPUT_BYTES, InputCap, InputTooLarge, read_file
+
+from .errors import ArenaError, ArenaInputError
 from .geometry import Disc, Square, inside, overlap
 from .kinematics import KHEPERA_RADIUS, Pose
 from .perception import Thresholds
@@ -53,24 +57,47 @@ class Scenario:
 
 
 # --- reading ------------------------------------------------------------------------------------
-def load(spec: str | Path) -> Scenario:
-    """A scenario from a file path or a preset name (``fig1a``, ``fig1b``, ``fig1c``)."""
+MAX_SCENARIO_BYTES: int | None = None  # None: delp.source.DEFAULT_MAX_INPUT_BYTES (64 MiB)
+_NOT_A_FILE_HINT = f"a scenario is a regular TOML file or a preset ({', '.join(PRESETS)})"
+
+
+def load(spec: str | Path, max_input_bytes: int | None = None) -> Scenario:
+    """A scenario from a file path or a preset name (``fig1a``, ``fig1b``, ``fig1c``).
+
+    A path that names something other than a regular file (a directory, FIFO, device, socket) is an
+    `ArenaInputError`, not "no preset of that name"; a preset name is a preset unless a regular file of
+    that name exists."""
     p = Path(spec)
     if p.is_file():
-        return load_file(p)
+        return load_file(p, max_input_bytes=max_input_bytes)
     if str(spec) in PRESETS:
         return load_file(SCENARIO_DIR / f"{spec}.toml", name=str(spec))
+    if os.path.lexists(p):  # there, but not a regular file (or a dangling link): load_file says what it is
+        return load_file(p, max_input_bytes=max_input_bytes)
     raise ArenaError(
         f"no scenario file {str(spec)!r} and no preset of that name (presets: {', '.join(PRESETS)})", "scenario"
     )
 
 
-def load_file(path: str | Path, name: str | None = None) -> Scenario:
+def load_file(path: str | Path, name: str | None = None, max_input_bytes: int | None = None) -> Scenario:
+    """Read a scenario file through `delp.source`: a regular file only (opened without blocking, so a
+    FIFO never hangs), at most ``max_input_bytes`` (default `MAX_SCENARIO_BYTES`), UTF-8.  Any problem
+    reading it is an `ArenaInputError` naming the file (and, for a bad byte, its line:column)."""
     path = Path(path)
+    limit = max_input_bytes or MAX_SCENARIO_BYTES or DEFAULT_MAX_INPUT_BYTES
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as e:
-        raise ArenaError(f"cannot read scenario: {e.strerror or e}", None, str(path)) from None
+        text = read_file(path, InputCap(limit), None, str(path))
+    except InputTooLarge:
+        raise ArenaInputError(f"cannot read {path}: the scenario is larger than the input cap of {limit:,} bytes",
+                              hint="a scenario file is a few kilobytes of TOML") from None
+    except ProgramError as e:
+        if e.position is not None:  # not UTF-8: FILE:LINE:COLUMN
+            raise ArenaInputError(e.message, None, str(e.position), e.hint) from None
+        message = e.message
+        special = re.search(r": it is (a|an) [^:]+$", message)
+        if special:
+            message += ", not a regular file"
+        raise ArenaInputError(message, hint=_NOT_A_FILE_HINT if special else None) from None
     return loads(text, source=str(path), default_name=name or path.stem)
 
 

@@ -19,6 +19,9 @@ def test_only_decide_talks_to_the_engine():
             assert uses, "decide.py is the adapter"
         elif f.name == "errors.py":
             assert uses == ["from delp.errors import DelpError"]  # the base class only
+        elif f.name == "scenario.py":  # reads files as delp does (delp.source): not the engine
+            assert uses == ["from delp.errors import ProgramError",
+                            "from delp.source import DEFAULT_MAX_INPUT_BYTES, InputCap, InputTooLarge, read_file"], uses
         elif f.name == "cli.py":
             assert all(u == "from delp import DelpError" for u in uses), uses
         else:
