@@ -19,7 +19,8 @@ from .scenario import Scenario, dumps, load, random_scenario
 
 
 def _fail(e: Exception) -> None:
-    click.echo(f"error: {e}", err=True)
+    # an engine error (a bad rules file) reads "FILE:LINE:COLUMN: error: ..." already, as `delp query` shows it
+    click.echo(f"error: {e}" if isinstance(e, ArenaError) else str(e), err=True)
     sys.exit(getattr(e, "exit_code", 1))
 
 

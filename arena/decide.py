@@ -176,7 +176,9 @@ def find_rules_dir(explicit: str | os.PathLike | None = None, need_modelling: bo
     wanted = [RULES_FILE] + ([MODELLING_FILE] if need_modelling else [])
     if explicit is not None:
         d = Path(explicit)
-        missing = [w for w in wanted if not (d / w).is_file()]
+        # only what is not there at all is "missing": a rules.delp that is a directory, FIFO or device is
+        # reported by delp.source when it is read ("cannot read DIR/rules.delp: it is a FIFO"), never read
+        missing = [w for w in wanted if not (d / w).exists()]
         if missing:
             raise ArenaError(f"{d} has no {' and no '.join(missing)}", "--rules")
         return d
@@ -218,7 +220,7 @@ class DelpEngine:
         self.budget = Budget(max_tree_nodes=max_tree_nodes, max_arguments=max_arguments, seconds=math.inf)
         self._rules = Program.from_files([self.rules_dir / RULES_FILE])
         mod = self.rules_dir / MODELLING_FILE
-        self._modelling = Program.from_files([mod]) if mod.is_file() else None
+        self._modelling = Program.from_files([mod]) if mod.exists() else None
 
     def answers(self, facts: str, modelling: bool, queries: list[str]) -> tuple[dict[str, str], str]:
         from delp import Program, Reasoner

@@ -334,6 +334,11 @@ def study(
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
+    if rdir is not None:  # read the rules once here: a bad rules file is reported as it is, before any worker starts
+        from .decide import DelpEngine
+
+        DelpEngine(rdir, criterion=criterion, max_tree_nodes=max_tree_nodes)
+
     # "spawn": workers start from a fresh interpreter (no state of the caller's is forked into them)
     with ProcessPoolExecutor(max_workers=min(jobs, len(tasks)) or 1, mp_context=multiprocessing.get_context("spawn")) as pool:
         return _collect(result, pool.map(_run_task, tasks), on_run, len(tasks))

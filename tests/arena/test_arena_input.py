@@ -113,3 +113,32 @@ def test_input_errors_are_arena_errors_with_exit_code_1_and_scenario_errors_keep
     assert ArenaError.exit_code == 2
     r = invoke("arena", "show", "fig9z")  # neither a file nor a preset: as before
     assert r.exit_code == 2 and "no preset of that name" in r.output
+
+
+def _rules_dir(tmp_path, rules: bytes | None):
+    d = tmp_path / "rules"
+    d.mkdir()
+    if rules is not None:
+        (d / "rules.delp").write_bytes(rules)
+    return d
+
+
+@pytest.mark.parametrize("command", [("simulate", "fig1a"), ("arena", "decide", "fig1a"),
+                                     ("arena", "study", "--arenas", "1", "--boxes", "1", "--levels", "0", "-q", "-j", "2")])
+def test_a_non_utf8_rules_file_is_reported_once_at_line_and_column(tmp_path, command):
+    d = _rules_dir(tmp_path, b"a.\n\xff\n")
+    r = invoke(*command, "--rules", str(d))
+    assert_clear_error(r, f"{d / 'rules.delp'}:2:1: error: not UTF-8 text: the byte ff")
+    assert "error: error:" not in r.output
+
+
+def test_a_rules_file_that_is_a_fifo_or_a_directory_is_named_not_missing(tmp_path):
+    d = _rules_dir(tmp_path, None)
+    (d / "rules.delp").mkdir()
+    r = invoke("arena", "decide", "fig1a", "--rules", str(d))
+    assert_clear_error(r, str(d / "rules.delp"), "it is a directory")
+    if hasattr(os, "mkfifo"):
+        (d / "rules.delp").rmdir()
+        os.mkfifo(d / "rules.delp")
+        r = invoke("simulate", "fig1a", "--rules", str(d))
+        assert_clear_error(r, str(d / "rules.delp"), "it is a FIFO")
