@@ -6,8 +6,12 @@ No command overwrites an existing file without ``--force``; on any error nothing
 from __future__ import annotations
 
 import json
+import os
+import stat
 import sys
+import tempfile
 from pathlib import Path
+from typing import NoReturn
 
 import click
 from rich.console import Console
@@ -56,16 +60,82 @@ def _scenario(spec: str | None, boxes: int | None, robots: int | None, seed: int
     return load(spec)
 
 
+def _kind(mode: int) -> str:
+    return {stat.S_IFDIR: "a directory", stat.S_IFIFO: "a FIFO (named pipe)", stat.S_IFCHR: "a character device",
+            stat.S_IFBLK: "a block device", stat.S_IFSOCK: "a socket"}.get(stat.S_IFMT(mode), "not a regular file")
+
+
 def _refuse(path: Path, force: bool, what: str) -> None:
-    if path.exists() and not force:
-        raise ArenaError(f"{path} exists; not overwriting it (use --force)", what)
+    """Before any work is done: refuse an output path that would lose data or cannot be written.
+
+    An existing file is kept unless ``force``; a directory, device, FIFO or socket is never written to
+    (``--force`` or not: replacing /dev/null or a FIFO by a file is never what was meant); the nearest
+    existing ancestor of the path must be a directory."""
+    try:
+        st: os.stat_result | None = path.stat()
+    except (FileNotFoundError, NotADirectoryError):  # a parent that is a file: named by _check_parent
+        st = None
+    except OSError as e:
+        _cannot_write(path, e, what)
+    if st is not None:
+        if stat.S_ISDIR(st.st_mode):
+            raise ArenaError(f"{path} is a directory; give a file name", what)
+        if not stat.S_ISREG(st.st_mode):
+            raise ArenaError(f"{path} is {_kind(st.st_mode)}, not a regular file; not writing to it", what)
+        if not force:
+            raise ArenaError(f"{path} exists; not overwriting it (use --force)", what)
+    elif path.is_symlink() and not force:
+        raise ArenaError(f"{path} exists (a link to nothing); not overwriting it (use --force)", what)
+    _check_parent(path, what)
 
 
-def _write(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(path)
+def _check_parent(path: Path, what: str) -> None:
+    """The nearest existing ancestor of ``path`` is a directory (the rest is created by `_write`)."""
+    parent = path.absolute().parent
+    try:
+        while not parent.exists() and parent != parent.parent:
+            parent = parent.parent
+        is_dir = parent.is_dir()
+    except OSError as e:
+        _cannot_write(path, e, what)
+    if not is_dir:
+        raise ArenaError(f"cannot create {path}: {parent} is not a directory", what)
+
+
+def _cannot_write(path: Path, e: OSError, what: str | None) -> NoReturn:
+    raise ArenaError(f"cannot write {path}: {e.strerror or e}", what) from None
+
+
+def _write(path: Path, text: str, what: str | None = None) -> None:
+    """Write ``text`` to ``path`` whole or not at all: into a fresh temporary file next to it (a name
+    no other file has, so nothing else is ever overwritten), then renamed onto ``path``.  A link is
+    written through (its target replaced, the link kept).  A failure is an `ArenaError`, no traceback."""
+    target = Path(os.path.realpath(path)) if path.is_symlink() else path
+    tmp: str | None = None
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            mode = stat.S_IMODE(target.stat().st_mode) if target.is_file() else None
+        except OSError:
+            mode = None
+        if mode is None:
+            umask = os.umask(0)
+            os.umask(umask)
+            mode = 0o666 & ~umask
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
+            f.write(text)
+        os.chmod(tmp, mode)
+        os.replace(tmp, target)
+        tmp = None
+    except OSError as e:
+        _cannot_write(path, e, what)
+    finally:
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
 
 
 random_options = [
@@ -170,7 +240,7 @@ def _output(text: str, output: str, force: bool) -> Path | None:
         return None
     path = Path(output)
     _refuse(path, force, "--output")
-    _write(path, text)
+    _write(path, text, "--output")
     return path
 
 
@@ -213,7 +283,7 @@ def decide(scenario, robot, boxes, robots, seed, level, fallback, tie_break, rul
     frame = perceive(sc.world, sc.thresholds)
     d = decider.decide(frame, who, level)
     if out_path is not None:
-        _write(out_path, header(d, 0, 0.0, criterion) + d.program)
+        _write(out_path, header(d, 0, 0.0, criterion) + d.program, "--program")
     if as_json:
         doc = d.as_dict()
         if no_timing:
@@ -303,6 +373,7 @@ def simulate(scenario, boxes, robots, seed, level, robot_levels, occlusion, max_
     if ddir is not None:
         if ddir.exists() and not ddir.is_dir():
             raise ArenaError(f"{ddir} is not a directory", "--dump-dir")
+        _check_parent(ddir, "--dump-dir")
         if ddir.is_dir() and any(ddir.glob("*.delp")) and not force:
             raise ArenaError(f"{ddir} already holds .delp files; not overwriting them (use --force)", "--dump-dir")
     config = SimConfig(modelling_level=level, levels=levels, occlusion=occlusion, seed=seed if seed is not None else 0,
@@ -326,10 +397,12 @@ def simulate(scenario, boxes, robots, seed, level, robot_levels, occlusion, max_
     if ddir is not None:
         for rec in result.decisions:
             d = rec.decision
-            _write(ddir / f"{rec.index:04d}-{d.robot}.delp", header(d, rec.index, rec.time, criterion) + d.program)
+            _write(ddir / f"{rec.index:04d}-{d.robot}.delp", header(d, rec.index, rec.time, criterion) + d.program,
+                   "--dump-dir")
     if svg_path is not None:
         _write(svg_path, render_svg(result.initial, result.final, result.trajectories,
-                                    f"{sc.name}: {result.outcome}, {result.steps} steps, {result.sim_time:.1f} s"))
+                                    f"{sc.name}: {result.outcome}, {result.steps} steps, {result.sim_time:.1f} s"),
+               "--svg")
     if as_json:
         click.echo(json.dumps(result.to_dict(timing=not no_timing), indent=2, sort_keys=False))
         return
@@ -415,6 +488,9 @@ def study_cmd(arenas, robots_spec, levels_spec, boxes, seed0, max_steps, max_tre
     outputs = [(Path(p), what) for p, what in ((svg_file, "--svg"), (md_file, "--markdown")) if p]
     for path, what in outputs:
         _refuse(path, force, what)
+    if len(outputs) == 2 and os.path.realpath(outputs[0][0]) == os.path.realpath(outputs[1][0]):
+        raise ArenaError(f"--svg and --markdown are the same file ({svg_file}); the second would overwrite the first",
+                         "--markdown")
     policy = Policy(fallback=FALLBACKS[fallback])
     seeds = range(seed0, seed0 + arenas)
 
@@ -433,14 +509,12 @@ def study_cmd(arenas, robots_spec, levels_spec, boxes, seed0, max_steps, max_tre
                + (f" --max-tree-nodes {max_tree_nodes}" if max_tree_nodes != 50_000 else "")
                + (f" --fallback {fallback}" if fallback != "any" else ""))
     if svg_file:
-        _write(Path(svg_file), res.svg())
+        _write(Path(svg_file), res.svg(), "--svg")
     if md_file:
         link = None
         if svg_file:
-            import os
-
             link = os.path.relpath(Path(svg_file).resolve(), Path(md_file).resolve().parent)
-        _write(Path(md_file), res.markdown(timing=not no_timing, command=command, svg_link=link))
+        _write(Path(md_file), res.markdown(timing=not no_timing, command=command, svg_link=link), "--markdown")
     if as_json:
         click.echo(json.dumps(res.to_dict(timing=not no_timing), indent=2))
     else:
