@@ -188,19 +188,31 @@ def arena() -> None:
 @arena.command("show")
 @click.argument("scenario", required=False)
 @_random_options
+@click.option("--svg", "svg_file", type=click.Path(dir_okay=False), default=None,
+              help="Also write the arena as an SVG picture (with a legend; every box named).")
+@click.option("--force", is_flag=True, help="Overwrite an existing --svg file.")
 @_errors
-def show(scenario, boxes, robots, seed):
+def show(scenario, boxes, robots, seed, svg_file, force):
     """Draw SCENARIO in the terminal (1 character = 2 cm wide, 1 line = 5 cm)."""
-    from .render import legend, styled_map
+    from .render import key, legend, styled_map
 
     sc = _scenario(scenario, boxes, robots, seed)
+    if svg_file:
+        from .svg import render_svg
+
+        svg_path = Path(svg_file)
+        _refuse(svg_path, force, "--svg")
+        _write(svg_path, render_svg(sc.world, title=sc.name + (f": {sc.description}" if sc.description else "")), "--svg")
     console = Console(highlight=False)
     console.print(f"[bold]{sc.name}[/bold]" + (f" — {sc.description}" if sc.description else ""))
     w = sc.world
     console.print(f"arena {w.size:g}x{w.size:g} cm, cells {w.cell:g} cm, store x,y in [{w.store.x0:g}, {w.store.x1:g}], "
                   f"near < {sc.thresholds.near:g}, far > {sc.thresholds.far:g}")
     console.print(styled_map(w), end="")
+    console.print(key(w))
     console.print(legend(w))
+    if svg_file:
+        click.echo(f"wrote {svg_file}", err=True)
 
 
 @arena.command("dump")

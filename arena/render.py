@@ -89,6 +89,23 @@ def legend(world: World) -> Table:
     return t
 
 
+def key(world: World) -> Text:
+    """One line naming the map's symbols: box sizes, stacked boxes, the store, each robot's digit."""
+    text = Text()
+    for ch, what in (("s", "small"), ("m", "medium"), ("B", "big"), ("S/M", "stacked on a box"), (":", "store")):
+        text.append(ch, style=STYLE[ch[0]])
+        text.append(f" {what}  ")
+    for n, v in sorted(robot_symbols(world).items()):
+        if v != "@":
+            text.append(v, style="bold cyan")
+            text.append(f" {n}  ")
+    if "@" in robot_symbols(world).values():
+        text.append("@", style="bold cyan")
+        text.append(" other robots")
+    text.rstrip()
+    return text
+
+
 def styled_map(world: World) -> Text:
     text = Text()
     for line in char_map(world):

@@ -6,9 +6,12 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from dataclasses import replace
 
+from click.testing import CliRunner
+
 from delp.arena.scenario import load
 from delp.arena.svg import STACK_SHIFT, render_svg
 from delp.arena.world import SIZES
+from delp.cli.main import cli
 
 NS = "{http://www.w3.org/2000/svg}"
 
@@ -105,3 +108,20 @@ def test_svg_is_deterministic_and_escapes_the_title():
     b = render_svg(sc.world, sc.world, {"khep1": [(40.0, 60.0), (41.0, 61.0)]}, "a < b & c")
     assert a == b
     assert ET.fromstring(a).find(f"{NS}title").text == "a < b & c"
+
+
+def test_arena_show_writes_an_svg_and_simulate_draws_the_legend(tmp_path):
+    svg = tmp_path / "fig1a.svg"
+    r = CliRunner().invoke(cli, ["arena", "show", "fig1a", "--svg", str(svg)], catch_exceptions=False)
+    assert r.exit_code == 0, r.output
+    assert "S/M stacked on a box" in r.output and "1 khep1" in r.output  # the terminal map's key
+    root = ET.parse(svg).getroot()
+    assert "box1 on box4" in texts(root, "stack-label") and legend_texts(root)
+    again = CliRunner().invoke(cli, ["arena", "show", "fig1a", "--svg", str(svg)], catch_exceptions=False)
+    assert again.exit_code == 2 and "--force" in again.output
+    run = tmp_path / "run.svg"
+    r = CliRunner().invoke(cli, ["simulate", "fig1c", "--svg", str(run)], catch_exceptions=False)
+    assert r.exit_code == 0, r.output
+    root = ET.parse(run).getroot()
+    assert {"box1", "box2", "box3", "box4"} <= set(texts(root, "start-label")) | set(texts(root, "stack-label"))
+    assert "path of a robot" in legend_texts(root)
