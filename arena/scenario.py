@@ -5,7 +5,7 @@ Schema (docs/arena.md has the full description)::
     name = "fig1c"                  # optional, defaults to the file stem
     description = "..."             # optional
     [arena]                         # optional table
-    size = 100                      # side of the square arena (units = cm), default 100
+    size = 100                      # side of the square arena (units = cm), default 100, at most 1000
     store = 30                      # side of the store square in the top-right corner, default 30
     [thresholds]                    # optional table
     near = 25                       # near(X, O) when distance < near
@@ -29,6 +29,7 @@ import math
 import os
 import random
 import re
+import reprlib
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -45,6 +46,21 @@ from .world import ARENA_SIZE, BOX_SIDE, SIZE_RANK, SIZES, STORE_SIZE, Box, Robo
 PRESETS = ("fig1a", "fig1b", "fig1c")
 SCENARIO_DIR = Path(__file__).resolve().parent / "scenarios"
 NAME_RE = re.compile(r"^[a-z][A-Za-z0-9_]*$")
+# bounds that keep a hostile scenario from exhausting the machine (the map, the SVG and the planner's grid
+# grow with the arena's area, the checks with the square of the number of objects); far above any use:
+# the paper's arena is 100 cm with 4 boxes and 2 robots, the benchmarks' largest has 64 boxes
+MAX_ARENA_SIZE = 1000.0  # cm
+MAX_BOXES = 1000
+MAX_ROBOTS = 100
+
+_short = reprlib.Repr()  # values quoted in error messages: never a megabyte, never a deep recursion
+_short.maxstring = _short.maxother = 60
+_short.maxlevel = 2
+_short.maxlist = _short.maxdict = 4
+
+
+def _show(v: object) -> str:
+    return _short.repr(v)
 
 
 @dataclass(frozen=True, slots=True)
@@ -106,6 +122,8 @@ def loads(text: str, source: str = "<scenario>", default_name: str = "scenario")
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise ArenaError(f"not valid TOML: {e}", None, source) from None
+    except RecursionError:  # tomllib reads nested arrays and inline tables recursively
+        raise ArenaError("not valid TOML for a scenario: arrays or tables nested too deeply", None, source) from None
     try:
         return from_dict(data, source=source, default_name=default_name)
     except ArenaError as e:
@@ -119,7 +137,7 @@ def _number(table: dict, key: str, field: str, default: float | None = None) -> 
         return default
     v = table[key]
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise ArenaError(f"must be a finite number, got {v!r}", field)
+        raise ArenaError(f"must be a finite number, got {_show(v)}", field)
     return float(v)
 
 
@@ -130,23 +148,25 @@ def _string(table: dict, key: str, field: str, default: str | None = None) -> st
         return default
     v = table[key]
     if not isinstance(v, str):
-        raise ArenaError(f"must be a string, got {v!r}", field)
+        raise ArenaError(f"must be a string, got {_show(v)}", field)
     return v
 
 
 def _keys(table: object, allowed: set[str], field: str) -> dict:
     if not isinstance(table, dict):
-        raise ArenaError(f"must be a table, got {table!r}", field)
+        raise ArenaError(f"must be a table, got {_show(table)}", field)
     for k in table:
         if k not in allowed:
-            raise ArenaError(f"unknown key {k!r} (allowed: {', '.join(sorted(allowed))})", f"{field}.{k}" if field else k)
+            key = k if len(k) <= 60 else k[:57] + "..."
+            raise ArenaError(f"unknown key {_show(k)} (allowed: {', '.join(sorted(allowed))})",
+                             f"{field}.{key}" if field else key)
     return table
 
 
 def _name(table: dict, field: str) -> str:
     n = _string(table, "name", f"{field}.name")
     if not NAME_RE.match(n):
-        raise ArenaError(f"{n!r} is not a delp constant (lowercase letter, then letters, digits, _)", f"{field}.name")
+        raise ArenaError(f"{_show(n)} is not a delp constant (lowercase letter, then letters, digits, _)", f"{field}.name")
     if n == "store":
         raise ArenaError("'store' is reserved for the store", f"{field}.name")
     return n
@@ -159,8 +179,8 @@ def from_dict(data: dict, source: str = "<scenario>", default_name: str = "scena
     arena = _keys(data.get("arena", {}), {"size", "store"}, "arena")
     size = _number(arena, "size", "arena.size", ARENA_SIZE)
     store = _number(arena, "store", "arena.store", STORE_SIZE)
-    if size <= 0:
-        raise ArenaError(f"must be positive, got {size:g}", "arena.size")
+    if not 0 < size <= MAX_ARENA_SIZE:
+        raise ArenaError(f"must be in (0, {MAX_ARENA_SIZE:g}] (cm), got {size:g}", "arena.size")
     if not 0 < store <= size:
         raise ArenaError(f"must be in (0, arena.size], got {store:g}", "arena.store")
     th = _keys(data.get("thresholds", {}), {"near", "far"}, "thresholds")
@@ -182,6 +202,8 @@ def from_dict(data: dict, source: str = "<scenario>", default_name: str = "scena
     raw_robots = data.get("robots", [])
     if not isinstance(raw_robots, list):
         raise ArenaError("must be an array of tables ([[robots]])", "robots")
+    if len(raw_robots) > MAX_ROBOTS:
+        raise ArenaError(f"{len(raw_robots)} robots: a scenario has at most {MAX_ROBOTS}", "robots")
     robots: list[Robot] = []
     for i, t in enumerate(raw_robots):
         f = f"robots[{i}]"
@@ -202,6 +224,8 @@ def from_dict(data: dict, source: str = "<scenario>", default_name: str = "scena
     raw_boxes = data.get("boxes", [])
     if not isinstance(raw_boxes, list):
         raise ArenaError("must be an array of tables ([[boxes]])", "boxes")
+    if len(raw_boxes) > MAX_BOXES:
+        raise ArenaError(f"{len(raw_boxes)} boxes: a scenario has at most {MAX_BOXES}", "boxes")
     pre: list[tuple[str, str, float | None, float | None, str | None, str]] = []
     for i, t in enumerate(raw_boxes):
         f = f"boxes[{i}]"
@@ -210,7 +234,7 @@ def from_dict(data: dict, source: str = "<scenario>", default_name: str = "scena
         claim(n, f)
         sz = _string(t, "size", f"{f}.size")
         if sz not in SIZES:
-            raise ArenaError(f"unknown size {sz!r} (sizes: {', '.join(SIZES)})", f"{f}.size")
+            raise ArenaError(f"unknown size {_show(sz)} (sizes: {', '.join(SIZES)})", f"{f}.size")
         on = _string(t, "on", f"{f}.on") if "on" in t else None
         x = _number(t, "x", f"{f}.x") if ("x" in t or on is None) else None
         y = _number(t, "y", f"{f}.y") if ("y" in t or on is None) else None
@@ -221,7 +245,7 @@ def from_dict(data: dict, source: str = "<scenario>", default_name: str = "scena
         if on is not None:
             lower = by_name.get(on)
             if lower is None:
-                raise ArenaError(f"box {n} is on {on!r}, which is not a box of this scenario", f"{f}.on")
+                raise ArenaError(f"box {n} is on {_show(on)}, which is not a box of this scenario", f"{f}.on")
             _, lsz, lx, ly, lon, _lf = lower
             if on == n:
                 raise ArenaError(f"box {n} cannot be on itself", f"{f}.on")

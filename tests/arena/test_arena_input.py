@@ -142,3 +142,35 @@ def test_a_rules_file_that_is_a_fifo_or_a_directory_is_named_not_missing(tmp_pat
         os.mkfifo(d / "rules.delp")
         r = invoke("simulate", "fig1a", "--rules", str(d))
         assert_clear_error(r, str(d / "rules.delp"), "it is a FIFO")
+
+
+def _scenario_text(size: float = 100, boxes: int = 0, robots: int = 1) -> str:
+    text = f"[arena]\nsize = {size}\n" + GOOD * robots
+    return text + "".join(f'[[boxes]]\nname = "b{i}"\nsize = "small"\nx = 5\ny = 5\n' for i in range(boxes))
+
+
+@pytest.mark.parametrize("text, words", [
+    (_scenario_text(size=1e7), "arena.size: must be in (0, 1000] (cm), got 1e+07"),
+    (_scenario_text(boxes=scenario_module.MAX_BOXES + 1), "boxes: 1001 boxes: a scenario has at most 1000"),
+    (_scenario_text(robots=scenario_module.MAX_ROBOTS + 1), "robots: 101 robots: a scenario has at most 100"),
+    ("a = " + "[" * 100_000 + "]" * 100_000 + "\n", "nested too deeply"),
+    ("a = " + "{b = " * 50_000 + "1" + "}" * 50_000 + "\n", "nested too deeply"),
+])
+def test_a_scenario_too_large_to_draw_or_plan_is_refused(tmp_path, text, words):
+    # the map, the SVG and the planner grow with the arena's area, the checks with the objects squared:
+    # a few bytes of TOML must not exhaust the machine; tomllib's recursion is no internal error
+    f = tmp_path / "huge.toml"
+    f.write_text(text)
+    r = invoke("arena", "show", str(f))
+    assert r.exit_code == 2, r.output
+    assert f"{f}: " in r.output and words in r.output and "internal error" not in r.output
+
+
+def test_error_messages_quote_values_briefly(tmp_path):
+    f = tmp_path / "long.toml"
+    f.write_text("name = [" + ", ".join(["1"] * 100_000) + "]\n")
+    r = invoke("arena", "show", str(f))
+    assert r.exit_code == 2 and "name: must be a string, got [1, 1, 1, 1, ...]" in r.output
+    f.write_text("x" * 100_000 + " = 1\n")
+    r = invoke("arena", "show", str(f))
+    assert r.exit_code == 2 and "unknown key" in r.output and len(r.output) < 400
