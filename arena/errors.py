@@ -25,7 +25,7 @@ class ArenaError(DelpError):
         return ": ".join(parts + [self.message])
 
     def with_source(self, source: str) -> "ArenaError":
-        return type(self)(self.message, self.field, source)
+        return ArenaError(self.message, self.field, source)
 
 
 class ArenaInputError(ArenaError):
