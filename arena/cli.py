@@ -6,8 +6,12 @@ No command overwrites an existing file without ``--force``; on any error nothing
 from __future__ import annotations
 
 import json
+import os
+import stat
 import sys
+import tempfile
 from pathlib import Path
+from typing import NoReturn
 
 import click
 from rich.console import Console
@@ -19,7 +23,8 @@ from .scenario import Scenario, dumps, load, random_scenario
 
 
 def _fail(e: Exception) -> None:
-    click.echo(f"error: {e}", err=True)
+    # an engine error (a bad rules file) reads "FILE:LINE:COLUMN: error: ..." already, as `delp query` shows it
+    click.echo(f"error: {e}" if isinstance(e, ArenaError) else str(e), err=True)
     sys.exit(getattr(e, "exit_code", 1))
 
 
@@ -55,16 +60,82 @@ def _scenario(spec: str | None, boxes: int | None, robots: int | None, seed: int
     return load(spec)
 
 
+def _kind(mode: int) -> str:
+    return {stat.S_IFDIR: "a directory", stat.S_IFIFO: "a FIFO (named pipe)", stat.S_IFCHR: "a character device",
+            stat.S_IFBLK: "a block device", stat.S_IFSOCK: "a socket"}.get(stat.S_IFMT(mode), "not a regular file")
+
+
 def _refuse(path: Path, force: bool, what: str) -> None:
-    if path.exists() and not force:
-        raise ArenaError(f"{path} exists; not overwriting it (use --force)", what)
+    """Before any work is done: refuse an output path that would lose data or cannot be written.
+
+    An existing file is kept unless ``force``; a directory, device, FIFO or socket is never written to
+    (``--force`` or not: replacing /dev/null or a FIFO by a file is never what was meant); the nearest
+    existing ancestor of the path must be a directory."""
+    try:
+        st: os.stat_result | None = path.stat()
+    except (FileNotFoundError, NotADirectoryError):  # a parent that is a file: named by _check_parent
+        st = None
+    except OSError as e:
+        _cannot_write(path, e, what)
+    if st is not None:
+        if stat.S_ISDIR(st.st_mode):
+            raise ArenaError(f"{path} is a directory; give a file name", what)
+        if not stat.S_ISREG(st.st_mode):
+            raise ArenaError(f"{path} is {_kind(st.st_mode)}, not a regular file; not writing to it", what)
+        if not force:
+            raise ArenaError(f"{path} exists; not overwriting it (use --force)", what)
+    elif path.is_symlink() and not force:
+        raise ArenaError(f"{path} exists (a link to nothing); not overwriting it (use --force)", what)
+    _check_parent(path, what)
 
 
-def _write(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(path)
+def _check_parent(path: Path, what: str) -> None:
+    """The nearest existing ancestor of ``path`` is a directory (the rest is created by `_write`)."""
+    parent = path.absolute().parent
+    try:
+        while not parent.exists() and parent != parent.parent:
+            parent = parent.parent
+        is_dir = parent.is_dir()
+    except OSError as e:
+        _cannot_write(path, e, what)
+    if not is_dir:
+        raise ArenaError(f"cannot create {path}: {parent} is not a directory", what)
+
+
+def _cannot_write(path: Path, e: OSError, what: str | None) -> NoReturn:
+    raise ArenaError(f"cannot write {path}: {e.strerror or e}", what) from None
+
+
+def _write(path: Path, text: str, what: str | None = None) -> None:
+    """Write ``text`` to ``path`` whole or not at all: into a fresh temporary file next to it (a name
+    no other file has, so nothing else is ever overwritten), then renamed onto ``path``.  A link is
+    written through (its target replaced, the link kept).  A failure is an `ArenaError`, no traceback."""
+    target = Path(os.path.realpath(path)) if path.is_symlink() else path
+    tmp: str | None = None
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            mode = stat.S_IMODE(target.stat().st_mode) if target.is_file() else None
+        except OSError:
+            mode = None
+        if mode is None:
+            umask = os.umask(0)
+            os.umask(umask)
+            mode = 0o666 & ~umask
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
+            f.write(text)
+        os.chmod(tmp, mode)
+        os.replace(tmp, target)
+        tmp = None
+    except OSError as e:
+        _cannot_write(path, e, what)
+    finally:
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
 
 
 random_options = [
@@ -117,19 +188,31 @@ def arena() -> None:
 @arena.command("show")
 @click.argument("scenario", required=False)
 @_random_options
+@click.option("--svg", "svg_file", type=click.Path(dir_okay=False), default=None,
+              help="Also write the arena as an SVG picture (with a legend; every box named).")
+@click.option("--force", is_flag=True, help="Overwrite an existing --svg file.")
 @_errors
-def show(scenario, boxes, robots, seed):
+def show(scenario, boxes, robots, seed, svg_file, force):
     """Draw SCENARIO in the terminal (1 character = 2 cm wide, 1 line = 5 cm)."""
-    from .render import legend, styled_map
+    from .render import key, legend, styled_map
 
     sc = _scenario(scenario, boxes, robots, seed)
+    if svg_file:
+        from .svg import render_svg
+
+        svg_path = Path(svg_file)
+        _refuse(svg_path, force, "--svg")
+        _write(svg_path, render_svg(sc.world, title=sc.name + (f": {sc.description}" if sc.description else "")), "--svg")
     console = Console(highlight=False)
     console.print(f"[bold]{sc.name}[/bold]" + (f" — {sc.description}" if sc.description else ""))
     w = sc.world
     console.print(f"arena {w.size:g}x{w.size:g} cm, cells {w.cell:g} cm, store x,y in [{w.store.x0:g}, {w.store.x1:g}], "
                   f"near < {sc.thresholds.near:g}, far > {sc.thresholds.far:g}")
     console.print(styled_map(w), end="")
+    console.print(key(w))
     console.print(legend(w))
+    if svg_file:
+        click.echo(f"wrote {svg_file}", err=True)
 
 
 @arena.command("dump")
@@ -169,7 +252,7 @@ def _output(text: str, output: str, force: bool) -> Path | None:
         return None
     path = Path(output)
     _refuse(path, force, "--output")
-    _write(path, text)
+    _write(path, text, "--output")
     return path
 
 
@@ -212,7 +295,7 @@ def decide(scenario, robot, boxes, robots, seed, level, fallback, tie_break, rul
     frame = perceive(sc.world, sc.thresholds)
     d = decider.decide(frame, who, level)
     if out_path is not None:
-        _write(out_path, header(d, 0, 0.0, criterion) + d.program)
+        _write(out_path, header(d, 0, 0.0, criterion) + d.program, "--program")
     if as_json:
         doc = d.as_dict()
         if no_timing:
@@ -302,6 +385,7 @@ def simulate(scenario, boxes, robots, seed, level, robot_levels, occlusion, max_
     if ddir is not None:
         if ddir.exists() and not ddir.is_dir():
             raise ArenaError(f"{ddir} is not a directory", "--dump-dir")
+        _check_parent(ddir, "--dump-dir")
         if ddir.is_dir() and any(ddir.glob("*.delp")) and not force:
             raise ArenaError(f"{ddir} already holds .delp files; not overwriting them (use --force)", "--dump-dir")
     config = SimConfig(modelling_level=level, levels=levels, occlusion=occlusion, seed=seed if seed is not None else 0,
@@ -325,10 +409,12 @@ def simulate(scenario, boxes, robots, seed, level, robot_levels, occlusion, max_
     if ddir is not None:
         for rec in result.decisions:
             d = rec.decision
-            _write(ddir / f"{rec.index:04d}-{d.robot}.delp", header(d, rec.index, rec.time, criterion) + d.program)
+            _write(ddir / f"{rec.index:04d}-{d.robot}.delp", header(d, rec.index, rec.time, criterion) + d.program,
+                   "--dump-dir")
     if svg_path is not None:
         _write(svg_path, render_svg(result.initial, result.final, result.trajectories,
-                                    f"{sc.name}: {result.outcome}, {result.steps} steps, {result.sim_time:.1f} s"))
+                                    f"{sc.name}: {result.outcome}, {result.steps} steps, {result.sim_time:.1f} s"),
+               "--svg")
     if as_json:
         click.echo(json.dumps(result.to_dict(timing=not no_timing), indent=2, sort_keys=False))
         return
@@ -414,6 +500,9 @@ def study_cmd(arenas, robots_spec, levels_spec, boxes, seed0, max_steps, max_tre
     outputs = [(Path(p), what) for p, what in ((svg_file, "--svg"), (md_file, "--markdown")) if p]
     for path, what in outputs:
         _refuse(path, force, what)
+    if len(outputs) == 2 and os.path.realpath(outputs[0][0]) == os.path.realpath(outputs[1][0]):
+        raise ArenaError(f"--svg and --markdown are the same file ({svg_file}); the second would overwrite the first",
+                         "--markdown")
     policy = Policy(fallback=FALLBACKS[fallback])
     seeds = range(seed0, seed0 + arenas)
 
@@ -432,14 +521,12 @@ def study_cmd(arenas, robots_spec, levels_spec, boxes, seed0, max_steps, max_tre
                + (f" --max-tree-nodes {max_tree_nodes}" if max_tree_nodes != 50_000 else "")
                + (f" --fallback {fallback}" if fallback != "any" else ""))
     if svg_file:
-        _write(Path(svg_file), res.svg())
+        _write(Path(svg_file), res.svg(), "--svg")
     if md_file:
         link = None
         if svg_file:
-            import os
-
             link = os.path.relpath(Path(svg_file).resolve(), Path(md_file).resolve().parent)
-        _write(Path(md_file), res.markdown(timing=not no_timing, command=command, svg_link=link))
+        _write(Path(md_file), res.markdown(timing=not no_timing, command=command, svg_link=link), "--markdown")
     if as_json:
         click.echo(json.dumps(res.to_dict(timing=not no_timing), indent=2))
     else:
