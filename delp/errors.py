@@ -31,6 +31,9 @@ class DelpSyntaxError(DelpError):
         self.hint = hint
         super().__init__(self._render())
 
+    def __reduce__(self):  # pickled whole (worker processes): not rebuilt from the rendered text
+        return (type(self), (self.message, self.position, self.line_text, self.expected, self.hint))
+
     def _render(self) -> str:
         where = f"{self.position}: " if self.position else ""
         parts = [f"{where}error: {self.message}"]
@@ -57,6 +60,9 @@ class ProgramError(DelpError):
             text += f"\nhint: {hint}"
         super().__init__(text)
 
+    def __reduce__(self):
+        return (type(self), (self.message, self.position, self.hint))
+
 
 class ContradictoryStrictPart(DelpError):
     """Π (facts and strict rules) derives a complementary pair: the program is not a DeLP program.
@@ -75,6 +81,9 @@ class ContradictoryStrictPart(DelpError):
             e = self._explanation = e()
         return e
 
+    def __reduce__(self):
+        return (type(self), (str(self),))
+
 
 class QueryError(DelpError):
     """A query that cannot be answered as written."""
@@ -89,6 +98,9 @@ class Interrupted(DelpError):
     def __init__(self) -> None:
         super().__init__("interrupted")
 
+    def __reduce__(self):
+        return (type(self), ())
+
 
 class BudgetExceeded(DelpError):
     """An explicit resource budget was exhausted.  The answer is not given, rather than given partially."""
@@ -98,5 +110,9 @@ class BudgetExceeded(DelpError):
     def __init__(self, what: str, limit: float, hint: str) -> None:
         self.what = what
         self.limit = limit
+        self.hint = hint
         shown = f"{int(limit):,}" if float(limit).is_integer() and abs(limit) < 1e18 else f"{limit:g}"
         super().__init__(f"budget exceeded: {what} (limit {shown})\nhint: {hint}")
+
+    def __reduce__(self):
+        return (type(self), (self.what, self.limit, self.hint))

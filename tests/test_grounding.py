@@ -70,3 +70,65 @@ def test_complements_are_interned_in_pairs():
     gp = g("p(a). ~q(a) -< p(a).")
     for i, lit in enumerate(gp.literals):
         assert gp.literals[gp.comp[i]] == lit.complement()
+
+
+# --- hostile input: budgets inside the joins, no recursion on input size ------------------------------
+def _exploding(constants: int = 30, arity: int = 5) -> Program:
+    facts = " ".join(f"c(k{i})." for i in range(1, constants + 1))
+    head = ", ".join(f"X{i}" for i in range(arity))
+    body = ", ".join(f"c(X{i})" for i in range(arity))
+    return Program.from_text(f"{facts}\nr({head}) -< {body}.")
+
+
+def test_a_join_stops_at_the_budget_as_it_goes():
+    # 30^5 = 24.3 million instances: the join is stopped once it holds more than the budget (before, it
+    # held all of them, gigabytes, before the budget was looked at)
+    import tracemalloc
+
+    tracemalloc.start()
+    try:
+        with pytest.raises(BudgetExceeded, match="ground rule instances") as e:
+            ground(_exploding(), max_rules=10_000)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    assert e.value.limit == 10_000 and "--max-ground-rules" in str(e.value)
+    assert peak < 64 * 1024 * 1024  # 10,000 bindings, not 24 million
+
+
+def test_the_budget_is_exact_for_a_program_that_fits():
+    # 6^4 = 1296 instances of r, plus the 6 facts: fits a budget of 1302 exactly, not 1301
+    p = _exploding(6, 4)
+    assert len(ground(p, max_rules=1302).rules) == 1296
+    with pytest.raises(BudgetExceeded):
+        ground(p, max_rules=1301)
+
+
+def test_a_join_reads_the_clock_as_it_goes():
+    calls = []
+
+    def tick():
+        calls.append(1)
+        if len(calls) == 3:
+            raise BudgetExceeded("seconds per query", 1, "raise --max-seconds")
+
+    with pytest.raises(BudgetExceeded, match="seconds"):
+        ground(_exploding(), max_rules=10**9, tick=tick)
+    assert len(calls) == 3
+
+
+@pytest.mark.parametrize("n", [1_000, 5_000])
+def test_a_long_body_is_joined_without_recursion(n):
+    # a body of n literals: the join is iterative (an explicit stack), whatever n is
+    p = Program.from_text("q(a).\np -< " + ", ".join(["q(X)"] * n) + ".")
+    gp = ground(p)
+    (rule,) = gp.defeasible_rules
+    assert [gp.lit(b) for b in rule.body] == [parse_query("q(a)")[0]]  # duplicates removed
+
+
+def test_many_free_variables_are_completed_without_recursion():
+    # 2,000 variables that no body literal binds, over a universe of one constant: one instance
+    head = ", ".join(f"X{i}" for i in range(2_000))
+    gp = ground(Program.from_text(f"c(a).\np({head}) -< c(a)."))
+    (rule,) = gp.defeasible_rules
+    assert gp.lit(rule.head).args == tuple([parse_query("c(a)")[0].args[0]] * 2_000)
