@@ -1,6 +1,8 @@
 """delp.grounding: relevant, semi-naive instantiation over the Herbrand universe."""
 
-from delp import Program
+import pytest
+
+from delp import BudgetExceeded, Program, parse_query
 from delp.grounding import ground, herbrand_universe
 from delp.terms import Const, RuleKind
 
