@@ -1,0 +1,233 @@
+"""The state of one REPL session and the execution of its inputs, with no terminal: `cli.terminal` and the
+plain runner in `cli.repl` read inputs, and hand each complete one (`is_complete`) to `Session.execute`.
+
+The session keeps one `Program` (the loaded files plus this session's ``:assert`` / ``:retract``
+changes) and one `Reasoner` built from it; every change builds a new `Reasoner` first and replaces the
+old one only if that succeeds, so a change that breaks the program (a syntax error, a contradictory Π, a
+priority naming a removed label) is refused and nothing changes.
+
+Answers are computed and shown exactly as ``delp query`` computes and shows them (`Reasoner.query` /
+`Reasoner.query_instances`, rendered by `cli.present`).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import time
+import traceback
+from typing import Sequence
+
+from rich.console import Console
+
+from delp import Answer, DelpError, Interrupted, Literal, Program, Reasoner, parse_query
+
+from . import present
+from .commands import Quit, UsageError, resolve, unknown_command
+from .main import make_console
+from .reading import COMMAND, Input, code_chars, ends_with_dot, is_blank, statement_spans
+
+
+def is_complete(text: str) -> bool:
+    """Whether an input is ready to run: a query or clause ending with '.', or a ':' command line.
+
+    ``:assert`` and ``:retract`` take clauses, so they too wait for the final '.' (except ``:retract
+    @LABEL``; an empty argument is complete, and is reported as a usage error).
+    """
+    if is_blank(text):
+        return True
+    m = COMMAND.match(text)
+    if m:
+        cmd = resolve(m.group(1))
+        if cmd is not None and cmd.clauses:
+            rest = text[m.end():]
+            return is_blank(rest) or ends_with_dot(rest) or re.fullmatch(r"\s*@\w+\s*", rest) is not None
+        return True
+    return ends_with_dot(text)
+
+
+class Session:
+    """The state of one REPL session and the execution of its inputs.  Prints answers to ``out`` and
+    errors to ``err``; never raises for a bad input (except `Quit` and `KeyboardInterrupt`)."""
+
+    def __init__(
+        self,
+        *,
+        criterion: str = "specificity",
+        budget=None,
+        ascii_only: bool = False,
+        interactive: bool = False,
+        out: Console | None = None,
+        err: Console | None = None,
+    ) -> None:
+        self.criterion = criterion
+        self.budget = budget
+        self.interactive = interactive
+        if out is None:
+            out, ascii_only = make_console(ascii_only, None)
+        self.out = out
+        self.ascii_only = ascii_only
+        self.err = err or Console(stderr=True, highlight=False, soft_wrap=True, emoji=False)
+        self.files: list[str] = []
+        self.program = Program()
+        self._reasoner: Reasoner | None = Reasoner(self.program, criterion, budget)
+        self.changes = 0  # :assert / :retract changes since the files were loaded
+        self.timing = False
+        self.failures = 0
+
+    # --- the reasoner ---------------------------------------------------------------------------
+    @property
+    def reasoner(self) -> Reasoner:
+        """The reasoner for `program`.  Rebuilt after an interrupted or crashed query, whose partly
+        filled memo tables are not trusted."""
+        if self._reasoner is None:
+            self._reasoner = Reasoner(self.program, self.criterion, self.budget)
+        return self._reasoner
+
+    def discard_reasoner(self) -> None:
+        self._reasoner = None
+
+    def replace_program(self, program: Program, criterion: str | None = None) -> None:
+        """Switch to ``program`` only if a `Reasoner` can be built for it (Π non-contradictory, ...)."""
+        crit = criterion or self.criterion
+        r = Reasoner(program, crit, self.budget)  # raises: nothing changes
+        self.program, self._reasoner, self.criterion = program, r, crit
+
+    def load(self, files: Sequence[str]) -> None:
+        prog = Program.from_files(list(files))
+        self.replace_program(prog)
+        self.files = list(files)
+        self.changes = 0
+
+    # --- output ---------------------------------------------------------------------------------
+    def say(self, text: str, style: str | None = None) -> None:
+        self.out.print(text, markup=False, highlight=False, soft_wrap=True, style=style)
+
+    def note(self, text: str) -> None:
+        """A remark that only makes sense to a person at a terminal (dim; not printed when piped)."""
+        if self.interactive:
+            self.say(text, style="dim")
+
+    def report(self, message: str, inp: Input | None = None) -> None:
+        self.failures += 1
+        first, _, rest = message.partition("\n")
+        if not re.match(r"\S+:\d+(:\d+)?: ", first):
+            if not first.startswith(("error:", "refused")):
+                first = "error: " + first
+            if inp is not None and not self.interactive:
+                first = f"{inp.source}:{inp.line}: {first}"
+        self.err.print(first + ("\n" + rest if rest else ""), markup=False, highlight=False, soft_wrap=True)
+
+    # --- running one input ----------------------------------------------------------------------
+    def execute(self, inp: Input) -> None:
+        """Run one complete input.  Errors are reported and counted; `Quit` and Ctrl-C (`KeyboardInterrupt`,
+        or the engine's `Interrupted`) propagate."""
+        try:
+            self._execute(inp)
+        except (Quit, KeyboardInterrupt, Interrupted):
+            raise
+        except DelpError as e:
+            self.report(str(e), inp)
+        except Exception as e:  # a bug: one line, never the end of the session
+            self.discard_reasoner()
+            if os.environ.get("DELP_DEBUG"):
+                self.err.print(traceback.format_exc(), markup=False, highlight=False)
+            detail = f": {e}" if str(e) else ""
+            self.report(f"internal error: {type(e).__name__}{detail} (set DELP_DEBUG=1 for a traceback; please report it)", inp)
+
+    def interrupt(self) -> None:
+        """Ask a running query to stop (`Reasoner.interrupt`; safe from a signal handler)."""
+        r = self._reasoner
+        if r is not None:
+            r.interrupt()
+
+    def interrupted(self) -> None:
+        """After Ctrl-C stopped an input: the reasoner's memo tables are not trusted; the program stays."""
+        self.discard_reasoner()
+        self.failures += 1
+        self.err.print("interrupted (the program is unchanged)", markup=False, highlight=False)
+
+    def _execute(self, inp: Input) -> None:
+        text = inp.text
+        if is_blank(text):
+            return
+        m = COMMAND.match(text)
+        if m:
+            word = m.group(1)
+            cmd = resolve(word)
+            if cmd is None:
+                raise UsageError(unknown_command(word))
+            cmd.run(self, inp, m.end())
+            return
+        for start, end in statement_spans(text):
+            self._statement(inp, start, end)
+
+    def _statement(self, inp: Input, start: int, end: int) -> None:
+        piece = inp.text[start:end]
+        code = "".join(c for _i, c in code_chars(piece))
+        if re.search(r"-<|<-|:-|←|≺", code) or re.match(r"\s*(\(\w+\)|@\w+)", code):
+            raise UsageError(
+                f"that is a clause, not a query: {piece.strip()}\nhint: to add it to the program, write :assert {piece.strip()}"
+            )
+        if code.lstrip().startswith("#include"):
+            raise UsageError("#include is not a query\nhint: to read a file, write :load FILE")
+        lit, _pos = parse_query(inp.masked(start, end), inp.source)
+        if lit == Literal("halt") and not self.reasoner.in_language(lit):
+            raise Quit()
+        self.ask(lit)
+
+    # --- answering (the same calls as `delp query`) ---------------------------------------------
+    def answers(self, lit: Literal, *, full: bool = False, explain: bool = False) -> list[Answer]:
+        r = self.reasoner
+        if lit.is_ground:
+            return [r.query(lit, full=full, explain=explain)]
+        return r.query_instances(lit, full=full, explain=explain)
+
+    def ask(self, lit: Literal) -> None:
+        t0 = time.perf_counter()
+        answers = self.answers(lit)
+        elapsed = time.perf_counter() - t0
+        if not answers:
+            self.say(f"{lit}: no ground instances (the program has no constants)")
+        for a in answers:
+            self.say(present.answer_line(a))
+        if not lit.is_ground and len(answers) > 1:
+            self.note(present.instances_summary(answers))
+        self.show_time(elapsed)
+
+    def show_time(self, elapsed: float) -> None:
+        if self.timing:
+            shown = f"{elapsed * 1000:.1f} ms" if elapsed < 1 else f"{elapsed:.2f} s"
+            self.say(f"% time: {shown}", style="dim")
+
+    def explain(self, lit: Literal, *, full: bool, lines: bool, derivation: bool, why_not: bool) -> None:
+        """As `delp query --explain`: the same calls, the same extras, one `Namer` for all instances."""
+        r = self.reasoner
+        t0 = time.perf_counter()
+        answers = self.answers(lit, full=full, explain=True)
+        nd = r.non_defeaters_in(answers) if why_not else None
+        elapsed = time.perf_counter() - t0
+        labels = self.program.fact_labels() if derivation else None
+        if not answers:
+            self.say(f"{lit}: no ground instances (the program has no constants)")
+        namer = present.Namer()
+        namer.visit_answers(answers, rejected=why_not, not_defeaters=nd)
+        for i, a in enumerate(answers):
+            if i:
+                self.out.print()
+            self.out.print(
+                present.group(
+                    present.explain_renderables(
+                        a,
+                        namer,
+                        ascii_only=self.ascii_only,
+                        derivation=derivation,
+                        lines=lines,
+                        why_not=why_not,
+                        not_defeaters=nd,
+                        fact_labels=labels,
+                        criterion=r.criterion_name,
+                    )
+                )
+            )
+        self.show_time(elapsed)

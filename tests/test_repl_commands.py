@@ -1,0 +1,192 @@
+"""`cli.commands`: each ``:`` command in-process, on a `Session` that writes to strings."""
+
+from __future__ import annotations
+
+import pytest
+
+from delp import Program
+from delp.cli.commands import COMMANDS, Quit
+from delp.cli.reading import Input
+
+from repl_helpers import BIRDS, EXAMPLE2, run, session
+
+
+# --- assert / retract -------------------------------------------------------------------------------
+def test_assert_and_retract_change_the_answers():
+    s, out, _ = session(BIRDS)
+    got = run(
+        s,
+        out,
+        "flies(tweety).",
+        ":assert penguin(tweety).",
+        "flies(tweety).",
+        ":retract penguin(tweety).",
+        "flies(tweety).",
+    )
+    assert got.splitlines() == [
+        "flies(tweety): YES",
+        "asserted: penguin(tweety).",
+        "flies(tweety): NO",
+        "retracted: penguin(tweety).",
+        "flies(tweety): YES",
+    ]
+    assert s.changes == 2
+
+
+def test_assert_rules_and_multi_line_clauses():
+    s, out, _ = session(BIRDS)
+    got = run(s, out, ":assert ~flies(X) -<\n    broken_wing(X).\nbroken_wing(tweety).", "flies(tweety).")
+    assert "asserted: ~flies(X) -< broken_wing(X)." in got
+    assert got.splitlines()[-1] == "flies(tweety): UNDECIDED"
+
+
+def test_assert_that_makes_pi_contradictory_is_refused_and_nothing_changes():
+    s, out, err = session(EXAMPLE2)
+    before = s.program
+    r_before = s.reasoner
+    run(s, out, ":assert ~near(box2, store).")
+    assert s.program is before and s.reasoner is r_before
+    msg = err.getvalue()
+    assert msg.startswith("<input>:1: refused (the program is unchanged): the strict part")
+    assert "near(box2, store)" in msg and "~near(box2, store)" in msg
+    assert run(s, out, "choose(box2).") == "choose(box2): YES\n"
+
+
+def test_assert_a_priority_between_labels_of_the_program():
+    s, out, err = session(EXAMPLE2)
+    got = run(s, out, ":assert @52 > @53.  % choosing beats not choosing", ":criterion priorities", "choose(box1).")
+    assert got.splitlines() == ["asserted: @52 > @53.", "criterion: priorities", "choose(box1): YES"], err.getvalue()
+    assert run(s, out, ":retract (52) > (53).") == "retracted: @52 > @53.\n"
+    run(s, out, ":assert @52 > @nothing.")
+    assert "refused" in err.getvalue() and "@nothing" in err.getvalue()
+
+
+def test_assert_reusing_a_label_is_refused():
+    s, out, err = session(EXAMPLE2)
+    before = s.program
+    run(s, out, ":assert (68) near(box9, store).")
+    assert s.program is before
+    assert "refused" in err.getvalue() and "@68" in err.getvalue()
+
+
+def test_assert_twice_is_reported_not_duplicated():
+    s, out, _ = session(BIRDS)
+    n = len(s.program.rules)
+    got = run(s, out, ":assert bird(tweety).")
+    assert got == "already in the program: bird(tweety).\n"
+    assert len(s.program.rules) == n
+
+
+def test_retract_ignores_the_label_and_variable_names():
+    s, out, _ = session(EXAMPLE2)
+    n = len(s.program.rules)
+    got = run(s, out, ":retract far(box1, store).", ":retract pref(A, B) -< smaller(A, B).")
+    assert got.splitlines() == ["retracted: @68 far(box1, store).", "retracted: @36 pref(X, Y) -< smaller(X, Y)."]
+    assert len(s.program.rules) == n - 2
+
+
+def test_retract_by_label_and_priorities():
+    s, out, err = session()
+    run(s, out, ":assert @a p -< true. @b ~p -< true. @a > @b.")
+    assert run(s, out, ":criterion priorities", "p.").splitlines()[-1] == "p: YES"
+    # the label is named by a priority: refused with the reason
+    run(s, out, ":retract @a")
+    assert "refused" in err.getvalue() and "the priority names @a" in err.getvalue()
+    got = run(s, out, ":retract @a > @b.", ":retract @a", "p.")
+    assert got.splitlines() == ["retracted: @a > @b.", "retracted: @a p -< true.", "p: NO"]
+
+
+def test_retract_of_a_missing_clause_changes_nothing():
+    s, out, err = session(BIRDS)
+    before = s.program
+    run(s, out, ":retract bird(tweety). bird(nobody).")
+    assert s.program is before
+    assert "no such clause: bird(nobody)." in err.getvalue()
+
+
+# --- other commands ---------------------------------------------------------------------------------
+def test_help_lists_every_command_with_a_description():
+    s, out, _ = session()
+    got = run(s, out, ":help")
+    for name, c in COMMANDS.items():
+        assert any(line.strip().startswith(f":{name}") and c.summary in line for line in got.splitlines()), name
+    assert ":retract CLAUSE" in run(s, out, ":help retract")
+    assert "--why-not" in run(s, out, ":help :explain")
+
+
+def test_command_prefixes_aliases_and_unknown_commands():
+    s, out, err = session(BIRDS)
+    assert run(s, out, ":lis bird/1").splitlines() == ["bird(X) <- penguin(X).", "bird(X) <- chicken(X).", "bird(tweety)."]
+    with pytest.raises(Quit):
+        s.execute(Input(":q"))
+    run(s, out, ":l")
+    assert "ambiguous command :l: :load, :listing" in err.getvalue()
+    run(s, out, ":explian flies(tweety)")
+    assert "did you mean :explain?" in err.getvalue()
+
+
+def test_listing():
+    s, out, _ = session(BIRDS)
+    assert run(s, out, ":listing") == str(s.program)
+    assert run(s, out, ":listing flies/1").splitlines()[0] == "flies(X) -< bird(X)."
+    assert run(s, out, ":listing swims") == "% no clauses for swims\n"
+
+
+def test_explain_and_args_render_through_present():
+    s, out, _ = session(BIRDS)
+    got = run(s, out, ":explain flies(opus) --lines --why-not")
+    assert got.startswith("flies(opus): NO")
+    assert "Arguments for flies(opus)" in got and "Dialectical trees" in got
+    got = run(s, out, ":args flies(opus) --defeaters")
+    assert "Arguments for flies(opus) (1):" in got and "defeater" in got
+    assert run(s, out, ":args swims(opus)") == "no argument for swims(opus)\n"
+
+
+def test_criterion_ground_and_time():
+    s, out, err = session(BIRDS)
+    assert run(s, out, ":criterion") == "criterion: specificity\n"
+    assert run(s, out, ":criterion priorities") == "criterion: priorities\n"
+    assert s.reasoner.criterion_name == "priorities"
+    run(s, out, ":criterion nonsense")
+    assert "usage: :criterion" in err.getvalue() and s.criterion == "priorities"
+    ground = run(s, out, ":ground")
+    assert ground.startswith("% ground program:") and "flies(tweety) -< bird(tweety)." in ground
+    got = run(s, out, ":time", "bird(opus).", ":time").splitlines()
+    assert got[0] == "timing on" and got[1] == "bird(opus): YES"
+    assert got[2].startswith("% time: ") and got[3] == "timing off"
+
+
+def test_save_never_overwrites_without_force(tmp_path):
+    s, out, err = session(BIRDS)
+    run(s, out, ":assert penguin(tweety).")
+    target = tmp_path / "saved.delp"
+    target.write_text("% precious\n")
+    run(s, out, f":save {target}")
+    assert "exists" in err.getvalue() and "--force" in err.getvalue()
+    assert target.read_text() == "% precious\n"
+    got = run(s, out, f":save {target} --force")
+    assert got.startswith("saved 12 clauses, 0 priorities to")
+    assert Program.from_file(target) == s.program
+    fresh = tmp_path / "new.delp"
+    run(s, out, f":save '{fresh}'")
+    assert Program.from_file(fresh) == s.program
+
+
+def test_load_and_reload(tmp_path):
+    prog = tmp_path / "p.delp"
+    prog.write_text("a. b -< a.\n")
+    s, out, err = session(str(prog))
+    assert run(s, out, "b.") == "b: YES\n"
+    run(s, out, ":assert c.")
+    prog.write_text("a. ~b -< a. b -< a, c.\n")
+    assert run(s, out, ":reload", "b.").splitlines() == [f"reloaded {prog}: 3 clauses, 0 priorities", "b: NO"]
+    assert s.changes == 0
+    # a file that no longer loads: the program stays
+    prog.write_text("a. b -< \n")
+    before = s.program
+    run(s, out, ":reload")
+    assert s.program is before and "error" in err.getvalue()
+    run(s, out, f":load {tmp_path / 'missing.delp'}")
+    assert s.program is before and "no such file" in err.getvalue()
+    assert run(s, out, f":load {EXAMPLE2}", "choose(box2).").splitlines()[-1] == "choose(box2): YES"
+    assert s.files == [EXAMPLE2]
