@@ -25,7 +25,7 @@ from delp import Answer, DelpError, Interrupted, Literal, Program, Reasoner, par
 from . import present
 from .commands import Quit, UsageError, resolve, unknown_command
 from .main import make_console
-from .reading import COMMAND, Input, code_chars, ends_with_dot, is_blank, statement_spans
+from .reading import COMMAND, Input, code_chars, ends_with_dot, is_blank, open_construct, statement_spans
 
 
 def is_complete(text: str) -> bool:
@@ -44,6 +44,18 @@ def is_complete(text: str) -> bool:
             return is_blank(rest) or ends_with_dot(rest) or re.fullmatch(r"\s*@\w+\s*", rest) is not None
         return True
     return ends_with_dot(text)
+
+
+def unfinished(text: str) -> str:
+    """What an input that is not complete (`is_complete`) still needs, in one line, for a person who
+    pressed Enter on an empty line and waits for an answer."""
+    if open_construct(text):
+        return "a /* comment is not closed: end it with */"  # (a string cannot be open: it ends at its line)
+    m = COMMAND.match(text)
+    cmd = resolve(m.group(1)) if m else None
+    if cmd is not None:
+        return f"the clauses of :{cmd.name} are not finished: end each one with '.'"
+    return "the clause or query is not finished: end it with '.'"
 
 
 class Session:

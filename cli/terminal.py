@@ -15,6 +15,7 @@ from types import FrameType
 from typing import Callable, Iterator
 
 from prompt_toolkit import PromptSession, search
+from prompt_toolkit.application import run_in_terminal
 from prompt_toolkit.completion import CompleteEvent, Completer, Completion, PathCompleter
 from prompt_toolkit.document import Document
 from prompt_toolkit.enums import DEFAULT_BUFFER
@@ -31,7 +32,7 @@ from delp import __version__
 from .commands import ARGS_FLAGS, COMMANDS, EXPLAIN_FLAGS, Quit, program_size, resolve
 from .main import CRITERIA
 from .reading import COMMAND, Input, paren_depth
-from .session import Session, is_complete
+from .session import Session, is_complete, unfinished
 
 HISTORY_ENV = "DELP_HISTORY_FILE"
 HISTORY_LIMIT = 10_000  # entries kept in the history file: older ones are dropped when a session starts
@@ -271,12 +272,18 @@ def make_prompt_session(session: Session) -> PromptSession[str]:
             session.note(f"(history is not saved: cannot write {path}: {e.strerror or e})")
 
     kb = KeyBindings()
+    hinted = [""]  # the input the unfinished-input hint was last shown for
 
     # Enter, and Ctrl-J (what Enter sends when the terminal turns CR into LF); not while searching (Ctrl-R)
     @kb.add("enter", filter=has_focus(DEFAULT_BUFFER))
     @kb.add("c-j", filter=has_focus(DEFAULT_BUFFER))
     def _enter(event: KeyPressEvent) -> None:
-        """Run the input if it is complete (see `is_complete`); otherwise start a new line."""
+        """Run the input if it is complete (see `is_complete`); otherwise start a new line.
+
+        Enter on an empty continuation line does not add another one: whoever presses it is waiting for
+        an answer to an input that is not finished (a query without its '.'), so it says what the
+        input still needs (`unfinished`), once for the same text.  A pasted clause with a blank line in
+        it still reads the same (the blank line is left out)."""
         b = event.current_buffer
         cs = b.complete_state
         if cs is not None and cs.current_completion is not None:
@@ -284,8 +291,15 @@ def make_prompt_session(session: Session) -> PromptSession[str]:
             return
         if is_complete(b.text):
             b.validate_and_handle()
-        else:
+            return
+        doc = b.document
+        if doc.current_line.strip() or doc.cursor_position_row == 0:
             b.insert_text("\n")
+            return
+        if hinted[0] != b.text:
+            hinted[0] = b.text
+            message = f"({unfinished(b.text)}; Ctrl-C clears the input)"
+            run_in_terminal(lambda: session.note(message))
 
     @kb.add("enter", filter=is_searching)
     def _enter_search(event: KeyPressEvent) -> None:

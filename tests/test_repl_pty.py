@@ -160,6 +160,42 @@ def test_multi_line_input_submits_only_when_complete(spawn):
     assert r.quit() == 0
 
 
+UNFINISHED = "the clause or query is not finished: end it with '.'"
+
+
+def test_enter_on_an_empty_line_says_what_an_unfinished_query_needs(spawn):
+    r = spawn(BIRDS)
+    r.prompt()
+    r.child.send("flies(tweety)\r")
+    r.expect(r"\|")  # the continuation prompt
+    r.child.send("\r")  # an empty continuation line: the hint, once, however often Enter is pressed
+    r.expect(re.escape(UNFINISHED))
+    r.child.send("\r\r.\r")
+    r.expect(r"flies\(tweety\): YES")
+    assert UNFINISHED not in r.child.before
+    r.prompt()
+    r.child.send(":assert ~flies(X) -<\r\r")
+    r.expect(re.escape("the clauses of :assert are not finished: end each one with '.'"))
+    r.ask("  broken_wing(X).", r"asserted: ~flies\(X\) -< broken_wing\(X\)\.")
+    assert r.quit() == 0
+
+
+def test_a_pasted_clause_with_a_blank_line_still_reads(spawn):
+    r = spawn(BIRDS)
+    r.prompt()
+    # a bracketed paste (what terminals send for a paste) is inserted as it is: no hint, no input run early
+    r.child.send("\x1b[200~:assert ~flies(X) -<\r\r    broken_wing(X).\rbroken_wing(tweety).\x1b[201~")
+    r.expect(drawn("broken_wing(tweety)."))
+    r.ask("", r"asserted: broken_wing\(tweety\)\.")
+    assert "not finished" not in r.child.before
+    # pasted as keys (a terminal without bracketed paste): the blank line is left out, the clause reads the same
+    r.child.send(":retract ~flies(X) -<\r\r    broken_wing(X).\r")
+    r.expect(r"retracted: ~flies\(X\) -< broken_wing\(X\)\.")
+    r.prompt()
+    r.ask("flies(tweety).", r"flies\(tweety\): YES")
+    assert r.quit() == 0
+
+
 def slow_program(path: Path, n: int = 14) -> Path:
     """Arguments for q_n double at every step: q_i follows from q_(i-1) directly or through r_(i-1).
 

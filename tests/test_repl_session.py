@@ -7,7 +7,7 @@ import pytest
 
 from delp.cli.commands import Quit
 from delp.cli.reading import Input, statement_spans
-from delp.cli.session import is_complete
+from delp.cli.session import is_complete, unfinished
 
 from repl_helpers import BIRDS, EXAMPLE2, run, session
 
@@ -45,6 +45,22 @@ from repl_helpers import BIRDS, EXAMPLE2, run, session
 )
 def test_is_complete(text, complete):
     assert is_complete(text) is complete
+
+
+@pytest.mark.parametrize(
+    "text, needs",
+    [
+        ("choose(box2)\n\n", "the clause or query is not finished: end it with '.'"),
+        ("?- ~pref(X,\n  box1)\n", "the clause or query is not finished: end it with '.'"),
+        ("p(X) -< q(X)\n", "the clause or query is not finished: end it with '.'"),
+        (":assert p(X) -<\n", "the clauses of :assert are not finished: end each one with '.'"),
+        (":ret far(box1, store)\n", "the clauses of :retract are not finished: end each one with '.'"),
+        ("p. /* a comment.\n", "a /* comment is not closed: end it with */"),
+    ],
+)
+def test_what_an_unfinished_input_needs(text, needs):
+    assert not is_complete(text)
+    assert unfinished(text) == needs
 
 
 def test_statement_spans_split_at_top_level_dots_only():
