@@ -112,13 +112,15 @@ class Session:
         self.changes = 0
 
     # --- output ---------------------------------------------------------------------------------
-    def say(self, text: str, style: str | None = None) -> None:
-        self.out.print(text, markup=False, highlight=False, soft_wrap=True, style=style)
+    def say(self, text: str, style: str | None = None, *, wrap: bool = False) -> None:
+        """Print a line as it is (an answer, a clause: never broken), or, with ``wrap``, prose wrapped at
+        word boundaries for the width of the output (the terminal's, at a terminal)."""
+        self.out.print(text, markup=False, highlight=False, soft_wrap=not wrap, style=style)
 
     def note(self, text: str) -> None:
-        """A remark that only makes sense to a person at a terminal (dim; not printed when piped)."""
+        """A remark that only makes sense to a person at a terminal (dim, wrapped; not printed when piped)."""
         if self.interactive:
-            self.say(text, style="dim")
+            self.say(text, style="dim", wrap=True)
 
     def report(self, message: str, inp: Input | None = None) -> None:
         self.failures += 1

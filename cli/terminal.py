@@ -365,7 +365,8 @@ def _interrupting(session: Session) -> Callable[[int, FrameType | None], None]:
 
 
 def banner(session: Session) -> None:
-    """What the program is, and how to use the REPL, when an interactive session starts."""
+    """What the program is, and how to use the REPL, when an interactive session starts; wrapped at word
+    boundaries for the terminal's width (a terminal would break the words)."""
     where = f"{', '.join(session.files)}: {program_size(session.program)}" if session.files else "no program loaded"
-    session.say(f"delp {__version__} — Defeasible Logic Programming ({where}, criterion {session.criterion})")
-    session.say("Queries end with '.'; :help lists the commands; Ctrl-D leaves.", style="dim")
+    session.say(f"delp {__version__} — Defeasible Logic Programming ({where}, criterion {session.criterion})", wrap=True)
+    session.say("Queries end with '.'; :help lists the commands; Ctrl-D leaves.", style="dim", wrap=True)

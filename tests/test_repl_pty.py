@@ -21,7 +21,7 @@ import pytest
 
 pexpect = pytest.importorskip("pexpect")
 
-from helpers import PROGRAMS
+from helpers import PROGRAMS, ROOT
 
 DELP = str(Path(sys.executable).with_name("delp"))
 EXAMPLE2 = str(PROGRAMS / "paper" / "example2.delp")
@@ -40,7 +40,7 @@ pytestmark = pytest.mark.skipif(sys.platform == "win32", reason="needs a pseudo-
 
 
 class Repl:
-    def __init__(self, args, history: Path, term: str = "xterm", timeout: float = 8) -> None:
+    def __init__(self, args, history: Path, term: str = "xterm", timeout: float = 8, columns: int = 160, cwd=None) -> None:
         env = {
             **os.environ,
             "TERM": term,
@@ -49,7 +49,7 @@ class Repl:
             "DELP_HISTORY_FILE": str(history),
         }
         env.pop("DELP_DEBUG", None)
-        self.child = pexpect.spawn(DELP, ["repl", *args], env=env, encoding="utf-8", dimensions=(40, 160), timeout=timeout)
+        self.child = pexpect.spawn(DELP, ["repl", *args], env=env, encoding="utf-8", dimensions=(40, columns), timeout=timeout, cwd=cwd)
 
     def expect(self, pattern, timeout: float = -1):
         """As pexpect's expect; -1 is the spawn's timeout (None would wait for ever)."""
@@ -79,8 +79,8 @@ class Repl:
 def spawn(tmp_path):
     made: list[Repl] = []
 
-    def make(*args, history: Path | None = None, term: str = "xterm", timeout: float = 8) -> Repl:
-        r = Repl(args, history or tmp_path / "history", term, timeout)
+    def make(*args, history: Path | None = None, term: str = "xterm", timeout: float = 8, columns: int = 160, cwd=None) -> Repl:
+        r = Repl(args, history or tmp_path / "history", term, timeout, columns, cwd)
         made.append(r)
         return r
 
@@ -96,6 +96,17 @@ def test_prompt_answers_and_quit_on_a_dumb_terminal(spawn):
     time.sleep(0.3)  # a dumb prompt is drawn before the terminal is put in raw mode
     r.ask("choose(box2).", r"choose\(box2\): YES")
     r.ask("?- choose(X).", r"choose\(box1\): \w+\r\nchoose\(box2\): YES\r\nchoose\(box3\)")
+    assert r.quit() == 0
+
+
+def test_the_banner_is_wrapped_at_word_boundaries_at_110_columns(spawn):
+    r = spawn("programs/paper/example2.delp", columns=110, cwd=ROOT)
+    r.expect("Ctrl-D leaves")
+    lines = [line.rstrip() for line in re.sub(_ESC, "", r.child.before + r.child.after).split("\r\n") if line.strip()]
+    r.prompt()
+    # the terminal would have broken "specificity" at column 110; the banner ends its line before it
+    assert lines[0].endswith("criterion") and lines[1] == "specificity)"
+    assert all(len(line) <= 110 for line in lines)
     assert r.quit() == 0
 
 

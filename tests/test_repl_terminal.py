@@ -3,13 +3,18 @@ a pseudo-terminal in test_repl_pty.py."""
 
 from __future__ import annotations
 
+import io
+
+import pytest
 from prompt_toolkit.completion import CompleteEvent
+from rich.console import Console
 from prompt_toolkit.document import Document
 
 from delp.cli import terminal
 from delp.cli.commands import COMMANDS
 from delp.cli.session import Session
 
+from helpers import ROOT
 from repl_helpers import EXAMPLE2, run, session
 
 
@@ -100,3 +105,26 @@ def test_the_history_file_keeps_the_newest_entries_only(tmp_path):
     assert list(reversed(list(FileHistory(str(path)).load_history_strings()))) == entries[-10:]
     assert terminal.trim_history(path, limit=10) == 0  # within the limit: left alone
     assert terminal.trim_history(tmp_path / "missing", limit=10) == 0
+
+
+# --- the banner ---------------------------------------------------------------------------------------
+def banner_at(width: int, files: list[str]) -> str:
+    s = Session(
+        interactive=True,
+        out=Console(file=io.StringIO(), width=width, highlight=False, color_system=None),
+        err=Console(file=io.StringIO(), width=width, highlight=False, color_system=None),
+    )
+    s.load(files)
+    terminal.banner(s)
+    return s.out.file.getvalue()
+
+
+@pytest.mark.parametrize("width", [30, 60, 80, 110])
+def test_the_banner_wraps_at_word_boundaries_for_the_terminal_width(width, monkeypatch):
+    monkeypatch.chdir(ROOT)  # the banner of issue 17; its longest word fits in 30 columns
+    whole = banner_at(1000, ["programs/paper/example2.delp"])
+    assert len(whole.splitlines()) == 2  # one line each when it fits
+    wrapped = banner_at(width, ["programs/paper/example2.delp"])
+    assert all(len(line) <= width for line in wrapped.splitlines())
+    assert wrapped.split() == whole.split()  # no word broken, none lost
+    assert len(wrapped.splitlines()) > 2
