@@ -10,8 +10,10 @@ by raising `UsageError`, a change the program does not allow by raising `Refused
 from __future__ import annotations
 
 import difflib
+import os
 import re
 import shlex
+import stat
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Callable, Sequence
@@ -468,16 +470,64 @@ def _save(s: Session, inp: Input, start: int) -> None:
     words = _words(inp, start)
     if len(words) != 1:
         raise UsageError("usage: :save FILE [--force]")
-    path = Path(words[0]).expanduser()
-    text = str(s.program)
+    name, force = words[0], "--force" in flags
+    path = Path(name).expanduser()
+    _check_save_target(name, path, force)
     try:
-        with open(path, "w" if "--force" in flags else "x", encoding="utf-8") as f:
-            f.write(text)
-    except FileExistsError:
-        raise UsageError(f"{words[0]} exists; to overwrite it, write :save {words[0]} --force") from None
+        with open(path, "w" if force else "x", encoding="utf-8") as f:
+            f.write(str(s.program))
+    except FileExistsError:  # made since the check
+        raise UsageError(_exists(name)) from None
     except OSError as e:
-        raise UsageError(f"cannot write {words[0]}: {e.strerror or e}") from None
-    s.say(f"saved {program_size(s.program)} to {words[0]}")
+        raise UsageError(_cannot_write(name, path, e)) from None
+    s.say(f"saved {program_size(s.program)} to {name}")
+
+
+def _exists(name: str) -> str:
+    return f"{name} exists; to overwrite it, write :save {shlex.quote(name)} --force"
+
+
+def _check_save_target(name: str, path: Path, force: bool) -> None:
+    """Refuse a target that exists and is not a regular file (a directory, a device, a FIFO: --force
+    would not help, and opening a FIFO would wait for a reader), or that exists without --force."""
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        return  # a new file (or a dangling link: open "x" refuses it)
+    except OSError as e:
+        raise UsageError(_cannot_write(name, path, e)) from None
+    if stat.S_ISDIR(st.st_mode):
+        raise UsageError(
+            f"cannot write {name}: it is a directory\n"
+            f"hint: give the file's name, e.g. :save {shlex.quote(os.path.join(name, 'program.delp'))}"
+        )
+    if not stat.S_ISREG(st.st_mode):
+        raise UsageError(f"cannot write {name}: it is {_kind(st.st_mode)}, not a regular file")
+    if not force:
+        raise UsageError(_exists(name))
+
+
+def _kind(mode: int) -> str:
+    for test, kind in ((stat.S_ISFIFO, "a FIFO (named pipe)"), (stat.S_ISCHR, "a character device"),
+                       (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return kind
+    return "a special file"
+
+
+def _cannot_write(name: str, path: Path, e: OSError) -> str:
+    """Why ``path`` cannot be written, naming the directory at fault where there is one."""
+    parent = os.path.dirname(name) or "."
+    if isinstance(e, FileNotFoundError) and not path.parent.exists():
+        return f"cannot write {name}: the directory {parent} does not exist"
+    if isinstance(e, NotADirectoryError):
+        return f"cannot write {name}: {parent} is not a directory"
+    if isinstance(e, IsADirectoryError):
+        return f"cannot write {name}: it is a directory"
+    if isinstance(e, PermissionError):
+        where = "" if path.exists() else f" (no permission to create files in {parent})"
+        return f"cannot write {name}: permission denied{where}"
+    return f"cannot write {name}: {e.strerror or e}"
 
 
 @command("quit", ":quit", "leave the REPL (also Ctrl-D, or halt.)", aliases=("q", "exit", "halt"))

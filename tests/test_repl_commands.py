@@ -2,13 +2,17 @@
 
 from __future__ import annotations
 
+import errno
+import os
+
 import pytest
 
 from delp import Program
+from delp.cli import commands
 from delp.cli.commands import COMMANDS, Quit
 from delp.cli.reading import Input
 
-from repl_helpers import BIRDS, EXAMPLE2, run, session
+from repl_helpers import BIRDS, EXAMPLE2, piped, run, session
 
 
 # --- assert / retract -------------------------------------------------------------------------------
@@ -170,6 +174,67 @@ def test_save_never_overwrites_without_force(tmp_path):
     fresh = tmp_path / "new.delp"
     run(s, out, f":save '{fresh}'")
     assert Program.from_file(fresh) == s.program
+
+
+def test_save_to_a_directory_says_so_and_does_not_suggest_force(tmp_path):
+    s, out, err = session(BIRDS)
+    for forced in ("", " --force"):
+        run(s, out, f":save {tmp_path}{forced}")
+        msg = err.getvalue()
+        assert f"error: cannot write {tmp_path}: it is a directory" in msg
+        assert f"hint: give the file's name, e.g. :save {tmp_path / 'program.delp'}" in msg
+        assert "--force" not in msg
+        err.seek(0)
+        err.truncate()
+    assert list(tmp_path.iterdir()) == []
+    assert s.failures == 2
+
+
+def test_save_errors_name_what_is_wrong(tmp_path):
+    s, out, err = session(BIRDS)
+    (tmp_path / "afile").write_text("% not a directory\n")
+    cases = {
+        f"{tmp_path}/no/such/x.delp": f"cannot write {tmp_path}/no/such/x.delp: the directory {tmp_path}/no/such does not exist",
+        f"{tmp_path}/afile/x.delp": f"cannot write {tmp_path}/afile/x.delp: {tmp_path}/afile is not a directory",
+        "/dev/null --force": "cannot write /dev/null: it is a character device, not a regular file",
+    }
+    for arg, message in cases.items():
+        err.seek(0)
+        err.truncate()
+        assert run(s, out, f":save {arg}") == ""
+        assert err.getvalue() == f"<input>:1: error: {message}\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]
+
+
+def test_save_to_a_fifo_is_refused_without_opening_it(tmp_path):
+    # opening a FIFO for writing waits for a reader: run in a subprocess, so that a regression fails
+    # (by the subprocess's timeout) instead of hanging the test run
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    r = piped(f":save {fifo} --force\n:save {fifo}\n", BIRDS)
+    assert r.returncode == 1 and r.stdout == ""
+    assert r.stderr.splitlines() == [f"<stdin>:{n}: error: cannot write {fifo}: it is a FIFO (named pipe), not a regular file" for n in (1, 2)]
+
+
+@pytest.mark.skipif(not hasattr(os, "geteuid") or os.geteuid() == 0, reason="root may write anywhere")
+def test_save_without_permission(tmp_path):
+    locked = tmp_path / "locked"
+    locked.mkdir(mode=0o500)
+    s, out, err = session(BIRDS)
+    run(s, out, f":save {locked}/x.delp")
+    assert f"cannot write {locked}/x.delp: permission denied (no permission to create files in {locked})" in err.getvalue()
+
+
+def test_save_permission_denied_is_reported_plainly(tmp_path, monkeypatch):
+    # the message for EACCES, as open() raises it for a directory without write permission (the test
+    # above cannot show it when the tests run as root)
+    def denied(path, *args, **kwargs):
+        raise PermissionError(errno.EACCES, "Permission denied", str(path))
+
+    monkeypatch.setattr(commands, "open", denied, raising=False)
+    s, out, err = session(BIRDS)
+    run(s, out, f":save {tmp_path}/x.delp")
+    assert err.getvalue() == f"<input>:1: error: cannot write {tmp_path}/x.delp: permission denied (no permission to create files in {tmp_path})\n"
 
 
 def test_load_and_reload(tmp_path):
