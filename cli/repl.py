@@ -28,6 +28,7 @@ from typing import TextIO
 import click
 
 from delp import DelpError
+from delp.source import DEFAULT_MAX_INPUT_BYTES
 
 from .commands import Quit
 from .main import CRITERIA, budget_options, make_budget
@@ -76,8 +77,15 @@ def _flush() -> None:
     help="Argument comparison criterion (:criterion changes it).",
 )
 @click.option("--ascii", "ascii_only", is_flag=True, help="Draw with ASCII only.")
+@click.option(
+    "--max-input-bytes",
+    type=click.IntRange(min=1),
+    default=DEFAULT_MAX_INPUT_BYTES,
+    show_default=True,
+    help="The most a program's files may hold together (FILEs, :load, :reload).",
+)
 @budget_options
-def repl_command(files, criterion, ascii_only, max_arguments, max_tree_nodes, max_seconds):
+def repl_command(files, criterion, ascii_only, max_input_bytes, max_arguments, max_tree_nodes, max_seconds):
     """An interactive session over the program in FILE(s) (combined in order).
 
     \b
@@ -94,6 +102,7 @@ def repl_command(files, criterion, ascii_only, max_arguments, max_tree_nodes, ma
         budget=make_budget(max_arguments, max_tree_nodes, max_seconds),
         ascii_only=ascii_only,
         interactive=interactive,
+        max_input_bytes=max_input_bytes,
     )
     if files:
         try:

@@ -20,7 +20,8 @@ from typing import Sequence
 
 from rich.console import Console
 
-from delp import Answer, DelpError, Interrupted, Literal, Program, Reasoner, parse_query
+from delp import Answer, DelpError, Interrupted, Literal, Program, ProgramError, Reasoner, parse_query
+from delp.source import DEFAULT_MAX_INPUT_BYTES
 
 from . import present
 from .commands import Quit, UsageError, resolve, unknown_command
@@ -69,10 +70,12 @@ class Session:
         budget=None,
         ascii_only: bool = False,
         interactive: bool = False,
+        max_input_bytes: int = DEFAULT_MAX_INPUT_BYTES,
         out: Console | None = None,
         err: Console | None = None,
     ) -> None:
         self.criterion = criterion
+        self.max_input_bytes = max_input_bytes  # the cap on what :load reads for one program (delp.source)
         self.budget = budget
         self.interactive = interactive
         if out is None:
@@ -106,7 +109,19 @@ class Session:
         self.program, self._reasoner, self.criterion = program, r, crit
 
     def load(self, files: Sequence[str]) -> None:
-        prog = Program.from_files(list(files))
+        """Switch to the program of ``files`` (combined in order), read as `Program.from_files` reads
+        them: regular files only, within the input cap (a device, FIFO or directory is refused without
+        being read).  Standard input is not a program here: it is where the REPL reads its input."""
+        if "-" in files:
+            raise UsageError(
+                "cannot load '-': the REPL reads its own input from standard input\nhint: give the program as a file"
+            )
+        try:
+            prog = Program.from_files(list(files), self.max_input_bytes)
+        except ProgramError as e:
+            if e.hint and "'-'" in e.hint:  # the hint says standard input may be read instead: not here
+                raise ProgramError(e.message, e.position, hint="the REPL reads programs from regular files only") from None
+            raise
         self.replace_program(prog)
         self.files = list(files)
         self.changes = 0

@@ -88,6 +88,44 @@ def test_piped_without_files_and_relative_paths(tmp_path):
     assert (tmp_path / "q.delp").read_text() == "a.\nb -< a.\n"
 
 
+def test_load_reads_regular_files_only_and_never_hangs(tmp_path):
+    # through a subprocess with a timeout: reading /dev/zero or opening a FIFO without a writer must not
+    # hang, and if it ever did, the test would fail instead of hanging the run
+    os.mkfifo(tmp_path / "fifo")
+    (tmp_path / "dir").mkdir()
+    (tmp_path / "inc.delp").write_text('a.\n#include "/dev/zero".\n')
+    r = piped(":load /dev/zero\n:load fifo\n:load dir\n:load inc.delp\n:load -\nchoose(box2).\n", EXAMPLE2, cwd=tmp_path)
+    assert r.returncode == 1
+    assert r.stdout == "choose(box2): YES\n"  # the program stays
+    only_files = "hint: the REPL reads programs from regular files only"
+    assert r.stderr.splitlines() == [
+        "<stdin>:1: error: cannot read /dev/zero: it is a character device", only_files,
+        "<stdin>:2: error: cannot read fifo: it is a FIFO (named pipe)", only_files,
+        "<stdin>:3: error: cannot read dir: it is a directory", only_files,
+        "inc.delp:2:1: error: cannot read /dev/zero: it is a character device", only_files,
+        "<stdin>:5: error: cannot load '-': the REPL reads its own input from standard input",
+        "hint: give the program as a file",
+    ]
+
+
+def test_the_input_cap_applies_to_the_program_files(tmp_path):
+    prog = tmp_path / "p.delp"
+    prog.write_text("a. b -< a.\n" + "% padding\n" * 20)
+    size = prog.stat().st_size
+    r = piped(":load p.delp\n", "--max-input-bytes", str(size - 1), cwd=tmp_path)
+    assert r.returncode == 1 and r.stdout == ""
+    assert r.stderr.startswith(f"<stdin>:1: error: cannot read p.delp: the input is larger than the input cap of {size - 1} bytes\n")
+    assert "--max-input-bytes" in r.stderr
+    r = piped(":load p.delp\nb.\n", "--max-input-bytes", str(size), cwd=tmp_path)
+    assert (r.returncode, r.stdout) == (0, "loaded p.delp: 2 clauses, 0 priorities\nb: YES\n")
+
+
+def test_standard_input_is_not_a_program_file():
+    r = piped("choose(box2).\n", EXAMPLE2, "-")
+    assert r.returncode == 1 and r.stdout == ""
+    assert r.stderr.startswith("error: cannot load '-': the REPL reads its own input from standard input\n")
+
+
 def test_repl_help_option():
     r = subprocess.run([str(DELP), "repl", "--help"], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0 and "interactive session" in r.stdout
