@@ -27,20 +27,21 @@ from typing import TextIO
 
 import click
 
-from delp import DelpError
+from delp import DelpError, Interrupted
 from delp.source import DEFAULT_MAX_INPUT_BYTES
 
 from .commands import Quit
 from .main import CRITERIA, budget_options, make_budget
 from .reading import Input, is_blank
-from .session import Session, is_complete
+from .session import Session, interruptible, is_complete
 
 
 def run_plain(session: Session, stream: TextIO) -> int:
-    """Read ``stream`` line by line; run each input once it is complete; the rest at the end."""
+    """Read ``stream`` line by line; run each input once it is complete; the rest at the end.  The exit
+    status: 1 if an input failed, 130 if Ctrl-C (SIGINT) stopped the run, else 0."""
     pending: list[str] = []
     first = 1
-    n = 0
+    running = False
     try:
         for n, line in enumerate(iter(stream.readline, ""), 1):
             if not pending:
@@ -49,12 +50,21 @@ def run_plain(session: Session, stream: TextIO) -> int:
             text = "".join(pending)
             if is_complete(text):
                 pending = []
-                session.execute(Input(text, "<stdin>", first))
+                running = True
+                with interruptible(session):
+                    session.execute(Input(text, "<stdin>", first))
+                running = False
                 _flush()
         if pending and not is_blank("".join(pending)):
-            session.execute(Input("".join(pending), "<stdin>", first))
+            running = True
+            with interruptible(session):
+                session.execute(Input("".join(pending), "<stdin>", first))
     except Quit:
         pass
+    except (KeyboardInterrupt, Interrupted):
+        _flush()
+        session.err.print(f"<stdin>:{first}: interrupted" if running else "interrupted", markup=False, highlight=False)
+        return 130
     _flush()
     return 1 if session.failures else 0
 
@@ -107,6 +117,9 @@ def repl_command(files, criterion, ascii_only, max_input_bytes, max_arguments, m
     if files:
         try:
             session.load(files)
+        except KeyboardInterrupt:  # Ctrl-C while a large program loads
+            session.err.print("interrupted", markup=False, highlight=False)
+            sys.exit(130)
         except DelpError as e:
             session.files = list(files)
             session.report(str(e))

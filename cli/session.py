@@ -14,9 +14,12 @@ from __future__ import annotations
 
 import os
 import re
+import signal
 import time
 import traceback
-from typing import Sequence
+from contextlib import contextmanager
+from types import FrameType
+from typing import Iterator, Sequence
 
 from rich.console import Console
 
@@ -260,3 +263,22 @@ class Session:
                 )
             )
         self.show_time(elapsed)
+
+
+@contextmanager
+def interruptible(session: Session) -> Iterator[None]:
+    """While an input runs, Ctrl-C (SIGINT) stops it.  The handler raises `KeyboardInterrupt` at once, as
+    Python's own handler does, and also asks the reasoner to stop (`Session.interrupt`): a
+    `KeyboardInterrupt` raised where the interpreter cannot pass it on (code run from inside the
+    interpreter's own machinery swallows it) would otherwise be lost, and the query would run to its end;
+    the reasoner raises `Interrupted` at its next budget check instead.  The caller catches both."""
+
+    def handler(signum: int, frame: FrameType | None) -> None:
+        session.interrupt()
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGINT, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)

@@ -9,9 +9,7 @@ from __future__ import annotations
 
 import os
 import re
-import signal
 from pathlib import Path
-from types import FrameType
 from typing import Callable, Iterator
 
 from prompt_toolkit import PromptSession, search
@@ -32,7 +30,7 @@ from delp import __version__
 from .commands import ARGS_FLAGS, COMMANDS, EXPLAIN_FLAGS, Quit, program_size, resolve
 from .main import CRITERIA
 from .reading import COMMAND, Input, paren_depth
-from .session import Session, is_complete, unfinished
+from .session import Session, interruptible, is_complete, unfinished
 
 HISTORY_ENV = "DELP_HISTORY_FILE"
 HISTORY_LIMIT = 10_000  # entries kept in the history file: older ones are dropped when a session starts
@@ -338,30 +336,14 @@ def run_interactive(session: Session) -> int:
             continue
         except EOFError:  # Ctrl-D on an empty line
             break
-        previous = signal.signal(signal.SIGINT, _interrupting(session))
         try:
-            session.execute(Input(text, "<input>", 1))
+            with interruptible(session):
+                session.execute(Input(text, "<input>", 1))
         except Quit:
             break
-        except (KeyboardInterrupt, Interrupted):
+        except (KeyboardInterrupt, Interrupted):  # Ctrl-C while it ran: back to the prompt
             session.interrupted()
-        finally:
-            signal.signal(signal.SIGINT, previous)
     return 0
-
-
-def _interrupting(session: Session) -> Callable[[int, FrameType | None], None]:
-    """The Ctrl-C handler while an input runs.  It raises `KeyboardInterrupt` at once, as Python's own
-    handler does, and also asks the reasoner to stop (`Session.interrupt`): a `KeyboardInterrupt` raised
-    where the interpreter cannot pass it on (code run from inside the interpreter's own machinery swallows
-    it) would otherwise be lost, and the query would run to its end; the reasoner raises `Interrupted` at
-    its next budget check instead."""
-
-    def handler(signum: int, frame: FrameType | None) -> None:
-        session.interrupt()
-        raise KeyboardInterrupt
-
-    return handler
 
 
 def banner(session: Session) -> None:

@@ -5,15 +5,19 @@ test_repl_pty.py."""
 
 from __future__ import annotations
 
+import io
 import os
+import re
+import signal
 import subprocess
 
 import pytest
 
+from delp import Interrupted
 from delp.cli import repl
 
 from helpers import ROOT
-from repl_helpers import BIRDS, DELP, EXAMPLE2, piped
+from repl_helpers import BIRDS, DELP, EXAMPLE2, piped, session
 
 
 def test_answers_are_the_same_as_delp_query():
@@ -124,6 +128,67 @@ def test_standard_input_is_not_a_program_file():
     r = piped("choose(box2).\n", EXAMPLE2, "-")
     assert r.returncode == 1 and r.stdout == ""
     assert r.stderr.startswith("error: cannot load '-': the REPL reads its own input from standard input\n")
+
+
+class Keys:
+    """A standard input that gives ``lines``, then raises what Ctrl-C raises (SIGINT while reading)."""
+
+    def __init__(self, *lines: str) -> None:
+        self.lines = list(lines)
+
+    def readline(self) -> str:
+        if not self.lines:
+            raise KeyboardInterrupt
+        return self.lines.pop(0)
+
+
+def test_plain_ctrl_c_while_reading_stops_the_run_with_status_130():
+    s, out, err = session(EXAMPLE2)
+    try:
+        status = repl.run_plain(s, Keys("choose(box2).\n", "choose(\n"))
+    except KeyboardInterrupt:  # would end the test run
+        pytest.fail("Ctrl-C escaped run_plain")
+    assert status == 130
+    assert out.getvalue() == "choose(box2): YES\n"
+    assert err.getvalue() == "interrupted\n"
+
+
+def test_plain_ctrl_c_while_a_query_runs_names_the_input(monkeypatch):
+    s, out, err = session(EXAMPLE2)
+
+    def stopped(*a, **k):
+        raise Interrupted()
+
+    monkeypatch.setattr(s.reasoner, "query", stopped)
+    assert repl.run_plain(s, io.StringIO("\n:time on\nchoose(box2).\nchoose(box1).\n")) == 130
+    assert out.getvalue() == "timing on\n"  # the input after the interrupted one is not run
+    assert err.getvalue() == "<stdin>:3: interrupted\n"
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # the handler is put back
+
+
+def test_plain_sigint_during_a_slow_query_exits_130_without_a_traceback(tmp_path):
+    from test_repl_pty import slow_program
+
+    prog = slow_program(tmp_path / "slow.delp")
+    env = {**os.environ, "NO_COLOR": "1"}
+    env.pop("DELP_DEBUG", None)
+    child = subprocess.Popen(
+        [str(DELP), "repl", "--max-arguments", "100000000", "--max-seconds", "600", str(prog)],
+        stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+    )
+    try:
+        child.stdin.write("q0.\nq14.\n")
+        child.stdin.flush()
+        assert child.stdout.readline() == "q0: YES\n"  # the loop runs; q14 (about 18 s) is next
+        child.send_signal(signal.SIGINT)
+        out, err = child.communicate(timeout=60)
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.wait()
+    assert child.returncode == 130
+    assert out == "" and "Traceback" not in err
+    assert re.fullmatch(r"(<stdin>:[12]: )?interrupted", err.splitlines()[-1])  # wherever SIGINT lands
 
 
 def test_repl_help_option():

@@ -11,6 +11,7 @@ before raw mode; that test only types text.)  Every expect has a timeout, and ev
 
 from __future__ import annotations
 
+import io
 import os
 import re
 import sys
@@ -50,6 +51,8 @@ class Repl:
         }
         env.pop("DELP_DEBUG", None)
         self.child = pexpect.spawn(DELP, ["repl", *args], env=env, encoding="utf-8", dimensions=(40, columns), timeout=timeout, cwd=cwd)
+        self.log = io.StringIO()  # everything the REPL drew
+        self.child.logfile_read = self.log
 
     def expect(self, pattern, timeout: float = -1):
         """As pexpect's expect; -1 is the spawn's timeout (None would wait for ever)."""
@@ -237,9 +240,10 @@ def test_ctrl_c_interrupts_a_slow_query_and_keeps_the_program(spawn, tmp_path):
     r.ask("extra.", r"extra: YES")  # the session's change survived
     r.ask(":listing q1", r"q1 -< q0\.\r\nq1 -< r0\.")
     assert r.quit() == 0
+    assert "Traceback" not in r.log.getvalue()
 
 
-def test_ctrl_c_at_the_prompt_clears_the_input(spawn):
+def test_ctrl_c_at_the_prompt_clears_the_input_and_ctrl_d_leaves_cleanly(spawn):
     r = spawn(BIRDS)
     r.prompt()
     r.child.send("flies(twe")
@@ -247,7 +251,18 @@ def test_ctrl_c_at_the_prompt_clears_the_input(spawn):
     r.child.send("\x03")
     r.prompt()
     r.ask("flies(opus).", r"flies\(opus\): NO")
-    assert r.quit() == 0
+    r.child.send("flies(\r")  # an input over two lines is cleared whole
+    r.expect(r"\|")
+    r.child.send("\x03")
+    r.prompt()
+    r.child.send("\x03")  # at an empty prompt: nothing happens, the session goes on
+    r.prompt()
+    r.ask("flies(tweety).", r"flies\(tweety\): YES")
+    r.child.send("\x04")
+    r.expect(pexpect.EOF)
+    r.child.close()
+    assert r.child.exitstatus == 0
+    assert "Traceback" not in r.log.getvalue() and "interrupted" not in r.log.getvalue()
 
 
 def test_assert_retract_and_requery(spawn):
