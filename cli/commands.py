@@ -191,22 +191,24 @@ def _help(s: Session, inp: Input, start: int) -> None:
         c = resolve(words[0].lstrip(":"))
         if c is None:
             raise UsageError(unknown_command(words[0].lstrip(":")))
-        s.say(c.usage)
-        s.say(f"  {c.summary}")
-        if c.detail:
+        s.say_prose(c.usage, "", "    ")
+        s.say_prose(c.summary, "  ")
+        if c.detail and s.interactive:
+            s.say_prose(" ".join(c.detail.split("\n")), "  ")  # one paragraph, wrapped for the terminal
+        elif c.detail:
             for line in c.detail.strip("\n").splitlines():
                 s.say(f"  {line}")
         if c.aliases:
             s.say("  also: " + ", ".join(f":{a}" for a in c.aliases))
         return
     width = max(len(c.synopsis) for c in COMMANDS.values())
-    s.say("Queries end with '.', with or without '?-':  choose(box2).   ?- ~pref(X, box1).")
-    s.say("A query with variables is answered for each ground instance.  Commands:")
+    s.say_prose("Queries end with '.', with or without '?-':  choose(box2).   ?- ~pref(X, box1).")
+    s.say_prose("A query with variables is answered for each ground instance.  Commands:")
     for c in COMMANDS.values():
-        s.say(f"  {c.synopsis:<{width}}  {c.summary}")
-    s.say("A unique prefix is enough (:expl).  :help COMMAND tells more, and lists the OPTIONS.")
-    s.say("Keys: Tab completes; Up/Down recall the history (by prefix); Ctrl-R searches it;")
-    s.say("Ctrl-C interrupts a query or clears the input; Ctrl-D on an empty line leaves.")
+        s.say_prose(f"{c.synopsis:<{width}}  {c.summary}", "  ", " " * (width + 4))
+    s.say_prose("A unique prefix is enough (:expl).  :help COMMAND tells more, and lists the OPTIONS.")
+    s.say_prose("Keys: Tab completes; Up/Down recall the history (by prefix); Ctrl-R searches it;")
+    s.say_prose("Ctrl-C interrupts a query or clears the input; Ctrl-D on an empty line leaves.")
 
 
 @command(

@@ -15,6 +15,7 @@ from __future__ import annotations
 import os
 import re
 import signal
+import textwrap
 import time
 import traceback
 from contextlib import contextmanager
@@ -134,6 +135,19 @@ class Session:
         """Print a line as it is (an answer, a clause: never broken), or, with ``wrap``, prose wrapped at
         word boundaries for the width of the output (the terminal's, at a terminal)."""
         self.out.print(text, markup=False, highlight=False, soft_wrap=not wrap, style=style)
+
+    def say_prose(self, text: str, indent: str = "", hang: str | None = None) -> None:
+        """Prose (help text): at a terminal, wrapped at word boundaries for its width, the first line
+        indented by ``indent`` and the others by ``hang`` (default: ``indent``); piped, one line as it is."""
+        if not self.interactive:
+            self.say(indent + text)
+            return
+        width = self.out.width
+        hang = indent if hang is None else hang
+        if width - len(hang) < 24:  # too narrow to hang: a plain indent
+            hang = indent if width - len(indent) >= 24 else ""
+        for line in textwrap.wrap(text, width, initial_indent=indent, subsequent_indent=hang, break_on_hyphens=False):
+            self.say(line)
 
     def note(self, text: str) -> None:
         """A remark that only makes sense to a person at a terminal (dim, wrapped; not printed when piped)."""

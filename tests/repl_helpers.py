@@ -22,12 +22,12 @@ BIRDS = str(PROGRAMS / "classic" / "birds.delp")
 DELP = Path(sys.executable).with_name("delp")
 
 
-def session(*files: str, interactive: bool = False) -> tuple[Session, io.StringIO, io.StringIO]:
+def session(*files: str, interactive: bool = False, width: int = 100) -> tuple[Session, io.StringIO, io.StringIO]:
     out, err = io.StringIO(), io.StringIO()
     s = Session(
         interactive=interactive,
-        out=Console(file=out, width=100, highlight=False, color_system=None),
-        err=Console(file=err, width=100, highlight=False, color_system=None),
+        out=Console(file=out, width=width, highlight=False, color_system=None),
+        err=Console(file=err, width=width, highlight=False, color_system=None),
     )
     if files:
         s.load(files)

@@ -118,6 +118,22 @@ def test_help_lists_every_command_with_a_description():
     assert "--why-not" in run(s, out, ":help :explain")
 
 
+@pytest.mark.parametrize("width", [50, 70, 100])
+@pytest.mark.parametrize("what", [":help", ":help retract", ":help explain"])
+def test_help_at_a_terminal_wraps_at_word_boundaries(what, width):
+    piped_s, piped_out, _ = session()
+    plain = run(piped_s, piped_out, what)
+    s, out, _ = session(interactive=True, width=width)
+    shown = run(s, out, what)
+    assert all(len(line) <= width for line in shown.splitlines())
+    assert shown.split() == plain.split()  # the same words, none broken
+    if what == ":help":  # a summary that does not fit goes on under itself, not under the command
+        column = max(len(c.synopsis) for c in COMMANDS.values()) + 4
+        for line in shown.splitlines():
+            if line.startswith(" " * 3):
+                assert line[:column].strip() == "" and line[column] != " "
+
+
 def test_command_prefixes_aliases_and_unknown_commands():
     s, out, err = session(BIRDS)
     assert run(s, out, ":lis bird/1").splitlines() == ["bird(X) <- penguin(X).", "bird(X) <- chicken(X).", "bird(tweety)."]
