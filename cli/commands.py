@@ -215,8 +215,9 @@ def _help(s: Session, inp: Input, start: int) -> None:
     "load",
     ":load FILE...",
     "replace the program with FILE(s), dropping this session's changes",
-    "The files are combined in order, as `delp query FILE -i MORE`.  If one cannot be read or the\n"
-    "program is not valid, the current program stays.  :reload reads the same files again.",
+    "The files are combined in order, as `delp query FILE -i MORE`.  Only regular files are read, at\n"
+    "most --max-input-bytes in all (not a device, a FIFO, a directory, or '-').  If one cannot be read\n"
+    "or the program is not valid, the current program stays.  :reload reads the same files again.",
 )
 def _load(s: Session, inp: Input, start: int) -> None:
     files = _words(inp, start)
