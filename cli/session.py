@@ -131,28 +131,28 @@ class Session:
         self.changes = 0
 
     # --- output ---------------------------------------------------------------------------------
-    def say(self, text: str, style: str | None = None, *, wrap: bool = False) -> None:
-        """Print a line as it is (an answer, a clause: never broken), or, with ``wrap``, prose wrapped at
-        word boundaries for the width of the output (the terminal's, at a terminal)."""
-        self.out.print(text, markup=False, highlight=False, soft_wrap=not wrap, style=style)
+    def say(self, text: str, style: str | None = None) -> None:
+        """Print a line as it is (an answer, a clause: never broken)."""
+        self.out.print(text, markup=False, highlight=False, soft_wrap=True, style=style)
 
-    def say_prose(self, text: str, indent: str = "", hang: str | None = None) -> None:
-        """Prose (help text): at a terminal, wrapped at word boundaries for its width, the first line
-        indented by ``indent`` and the others by ``hang`` (default: ``indent``); piped, one line as it is."""
+    def say_prose(self, text: str, indent: str = "", hang: str | None = None, style: str | None = None) -> None:
+        """Prose (the banner, help, notes): at a terminal, wrapped at word boundaries for its width (the
+        terminal would break words), the first line indented by ``indent`` and the others by ``hang``
+        (default: ``indent``); piped, one line as it is."""
         if not self.interactive:
-            self.say(indent + text)
+            self.say(indent + text, style)
             return
         width = self.out.width
         hang = indent if hang is None else hang
         if width - len(hang) < 24:  # too narrow to hang: a plain indent
             hang = indent if width - len(indent) >= 24 else ""
         for line in textwrap.wrap(text, width, initial_indent=indent, subsequent_indent=hang, break_on_hyphens=False):
-            self.say(line)
+            self.say(line, style)
 
     def note(self, text: str) -> None:
         """A remark that only makes sense to a person at a terminal (dim, wrapped; not printed when piped)."""
         if self.interactive:
-            self.say(text, style="dim", wrap=True)
+            self.say_prose(text, style="dim")
 
     def report(self, message: str, inp: Input | None = None) -> None:
         self.failures += 1

@@ -350,5 +350,5 @@ def banner(session: Session) -> None:
     """What the program is, and how to use the REPL, when an interactive session starts; wrapped at word
     boundaries for the terminal's width (a terminal would break the words)."""
     where = f"{', '.join(session.files)}: {program_size(session.program)}" if session.files else "no program loaded"
-    session.say(f"delp {__version__} — Defeasible Logic Programming ({where}, criterion {session.criterion})", wrap=True)
-    session.say("Queries end with '.'; :help lists the commands; Ctrl-D leaves.", style="dim", wrap=True)
+    session.say_prose(f"delp {__version__} — Defeasible Logic Programming ({where}, criterion {session.criterion})")
+    session.say_prose("Queries end with '.'; :help lists the commands; Ctrl-D leaves.", style="dim")
