@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Callable, Sequence
 
-from delp import Builtin, DelpError, Literal, Position, Priority, Program, Rule, Var, parse_query
+from delp import Builtin, DelpError, Literal, Position, Priority, Program, ProgramError, Rule, Var, parse_query
 
 from . import present
 from .main import CRITERIA
@@ -135,7 +135,7 @@ _LABEL = r"(?:@([A-Za-z0-9_]+)|\(\s*([A-Za-z0-9_]+)\s*\))"
 _PRIORITY = re.compile(rf"\s*{_LABEL}\s*>\s*{_LABEL}\s*\.?\s*")
 
 
-def _clauses(inp: Input, start: int, what: str) -> tuple[list[Rule], list[Priority]]:
+def _clauses(inp: Input, start: int, what: str, max_input_bytes: int) -> tuple[list[Rule], list[Priority]]:
     """The clauses and priorities written after a command.
 
     Priorities are read here (``@r1 > @r2.``), not by `Program.from_text`, because a program checks
@@ -154,8 +154,21 @@ def _clauses(inp: Input, start: int, what: str) -> tuple[list[Rule], list[Priori
         else:
             keep[a:b] = [True] * (b - a)
     text = "\n" * (inp.line - 1) + "".join(c if k or c == "\n" else " " for c, k in zip(inp.text, keep))
-    rules = list(Program.from_text(text, inp.source, base_dir=Path.cwd()).rules) if any(keep) else []
+    if not any(keep):
+        return [], prios
+    try:  # an #include among the clauses is read as :load reads files
+        rules = list(Program.from_text(text, inp.source, base_dir=Path.cwd(), max_input_bytes=max_input_bytes).rules)
+    except ProgramError as e:
+        raise files_only(e) from None
     return rules, prios
+
+
+def files_only(e: ProgramError) -> ProgramError:
+    """``e``, unless its hint offers standard input ('-') instead of a file it refused: the REPL reads its
+    own input from there, so its programs come from regular files only."""
+    if e.hint and "'-'" in e.hint:
+        return ProgramError(e.message, e.position, hint="the REPL reads programs from regular files only")
+    return e
 
 
 def _shape(rule: Rule) -> tuple:
@@ -350,7 +363,7 @@ def _listing(s: Session, inp: Input, start: int) -> None:
     clauses=True,
 )
 def _assert(s: Session, inp: Input, start: int) -> None:
-    new_rules, new_prios = _clauses(inp, start, ":assert")
+    new_rules, new_prios = _clauses(inp, start, ":assert", s.max_input_bytes)
     existing = set(s.program.rules)
     rules: list[Rule] = []
     skipped: list[Rule | Priority] = []
@@ -394,7 +407,7 @@ def _retract(s: Session, inp: Input, start: int) -> None:
         rules.remove(hit)
         removed.append(hit)
     else:
-        gone_rules, gone_prios = _clauses(inp, start, ":retract")
+        gone_rules, gone_prios = _clauses(inp, start, ":retract", s.max_input_bytes)
         for g in gone_rules:
             key = _shape(g)
             at = next(

@@ -28,7 +28,7 @@ from delp import Answer, DelpError, Interrupted, Literal, Program, ProgramError,
 from delp.source import DEFAULT_MAX_INPUT_BYTES
 
 from . import present
-from .commands import Quit, UsageError, resolve, unknown_command
+from .commands import Quit, UsageError, files_only, resolve, unknown_command
 from .main import make_console
 from .reading import COMMAND, Input, code_chars, ends_with_dot, is_blank, open_construct, statement_spans
 
@@ -65,7 +65,8 @@ def unfinished(text: str) -> str:
 
 class Session:
     """The state of one REPL session and the execution of its inputs.  Prints answers to ``out`` and
-    errors to ``err``; never raises for a bad input (except `Quit` and `KeyboardInterrupt`)."""
+    errors to ``err``; never raises for a bad input (only `Quit`, and `KeyboardInterrupt` or `Interrupted`
+    when Ctrl-C stops an input)."""
 
     def __init__(
         self,
@@ -123,9 +124,7 @@ class Session:
         try:
             prog = Program.from_files(list(files), self.max_input_bytes)
         except ProgramError as e:
-            if e.hint and "'-'" in e.hint:  # the hint says standard input may be read instead: not here
-                raise ProgramError(e.message, e.position, hint="the REPL reads programs from regular files only") from None
-            raise
+            raise files_only(e) from None
         self.replace_program(prog)
         self.files = list(files)
         self.changes = 0

@@ -98,7 +98,8 @@ def test_load_reads_regular_files_only_and_never_hangs(tmp_path):
     os.mkfifo(tmp_path / "fifo")
     (tmp_path / "dir").mkdir()
     (tmp_path / "inc.delp").write_text('a.\n#include "/dev/zero".\n')
-    r = piped(":load /dev/zero\n:load fifo\n:load dir\n:load inc.delp\n:load -\nchoose(box2).\n", EXAMPLE2, cwd=tmp_path)
+    inputs = ":load /dev/zero\n:load fifo\n:load dir\n:load inc.delp\n:load -\n:assert #include \"/dev/zero\".\nchoose(box2).\n"
+    r = piped(inputs, EXAMPLE2, cwd=tmp_path)
     assert r.returncode == 1
     assert r.stdout == "choose(box2): YES\n"  # the program stays
     only_files = "hint: the REPL reads programs from regular files only"
@@ -109,6 +110,7 @@ def test_load_reads_regular_files_only_and_never_hangs(tmp_path):
         "inc.delp:2:1: error: cannot read /dev/zero: it is a character device", only_files,
         "<stdin>:5: error: cannot load '-': the REPL reads its own input from standard input",
         "hint: give the program as a file",
+        "<stdin>:6:9: error: cannot read /dev/zero: it is a character device", only_files,
     ]
 
 
