@@ -10,6 +10,7 @@ import os
 import re
 import signal
 import subprocess
+import sys
 
 import pytest
 
@@ -203,3 +204,17 @@ def test_module_has_the_command_main_expects():
 
     assert isinstance(repl.repl_command, click.Command)
     assert (ROOT / "cli" / "repl.py").exists()
+
+
+def test_prompt_toolkit_is_imported_only_at_a_terminal():
+    # `delp repl` without a terminal (and the session and commands) never need prompt_toolkit
+    code = (
+        "import sys, io\n"
+        "from delp.cli import repl, session, commands\n"
+        "s = session.Session()\n"
+        "assert repl.run_plain(s, io.StringIO(':assert p.\\np.\\n')) == 0\n"
+        "print(sorted(m for m in sys.modules if m.startswith('prompt_toolkit')))\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.splitlines()[-1] == "[]"
