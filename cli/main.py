@@ -17,7 +17,7 @@ from typing import Any, Sequence
 import click
 from rich.console import Console
 
-from delp import Answer, Budget, DelpError, Literal, Program, Reasoner, no_cyclic_gc
+from delp import Answer, DelpError, Literal, Program, Reasoner, no_cyclic_gc
 from delp.source import DEFAULT_MAX_INPUT_BYTES
 
 from . import present
@@ -93,11 +93,6 @@ def program_options(f):
         help="Argument comparison criterion.",
     )(f)
     return f
-
-
-def make_budget(max_arguments: int, max_tree_nodes: int, max_seconds: float) -> Budget:
-    """A `Budget` with the three most used limits (the others at their defaults)."""
-    return Budget(max_arguments=max_arguments, max_tree_nodes=max_tree_nodes, seconds=max_seconds)
 
 
 def load_program(file: str, includes: Sequence[str], max_input_bytes: int = DEFAULT_MAX_INPUT_BYTES) -> Program:

@@ -51,7 +51,7 @@ class InputCap:
                 f"cannot read {what}: the input is larger than the input cap of {self.limit:,} bytes"
                 + (" (counting every file of the program)" if self.used > n else ""),
                 position,
-                hint="raise the cap with --max-input-bytes (the API: max_input_bytes)",
+                hint="raise the cap with --max-input-bytes",
             )
 
 
@@ -82,7 +82,7 @@ def read_bytes(path: str | os.PathLike, cap: InputCap, position: Position | None
         raise ProgramError(f"cannot read {shown}: no such file", position) from None
     except IsADirectoryError:
         raise ProgramError(f"cannot read {shown}: it is a directory", position,
-                           hint="delp reads regular files and standard input ('-') only") from None
+                           hint="delp reads only regular files (and standard input where '-' is accepted)") from None
     except OSError as e:
         raise ProgramError(f"cannot read {shown}: {e.strerror or e}", position) from None
     try:
@@ -91,7 +91,7 @@ def read_bytes(path: str | os.PathLike, cap: InputCap, position: Position | None
             raise ProgramError(
                 f"cannot read {shown}: it is {_kind(st.st_mode)}",
                 position,
-                hint="delp reads regular files and standard input ('-') only; to read from a pipe, use '-'",
+                hint="delp reads only regular files (and standard input where '-' is accepted)",
             )
         if st.st_size > cap.left:
             cap.take(st.st_size, shown, position)  # raises

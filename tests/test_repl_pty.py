@@ -11,6 +11,7 @@ before raw mode; that test only types text.)  Every expect has a timeout, and ev
 
 from __future__ import annotations
 
+import io
 import os
 import re
 import sys
@@ -21,7 +22,7 @@ import pytest
 
 pexpect = pytest.importorskip("pexpect")
 
-from helpers import PROGRAMS
+from helpers import PROGRAMS, ROOT
 
 DELP = str(Path(sys.executable).with_name("delp"))
 EXAMPLE2 = str(PROGRAMS / "paper" / "example2.delp")
@@ -40,7 +41,7 @@ pytestmark = pytest.mark.skipif(sys.platform == "win32", reason="needs a pseudo-
 
 
 class Repl:
-    def __init__(self, args, history: Path, term: str = "xterm", timeout: float = 8) -> None:
+    def __init__(self, args, history: Path, term: str = "xterm", timeout: float = 8, columns: int = 160, cwd=None) -> None:
         env = {
             **os.environ,
             "TERM": term,
@@ -49,7 +50,9 @@ class Repl:
             "DELP_HISTORY_FILE": str(history),
         }
         env.pop("DELP_DEBUG", None)
-        self.child = pexpect.spawn(DELP, ["repl", *args], env=env, encoding="utf-8", dimensions=(40, 160), timeout=timeout)
+        self.child = pexpect.spawn(DELP, ["repl", *args], env=env, encoding="utf-8", dimensions=(40, columns), timeout=timeout, cwd=cwd)
+        self.log = io.StringIO()  # everything the REPL drew
+        self.child.logfile_read = self.log
 
     def expect(self, pattern, timeout: float = -1):
         """As pexpect's expect; -1 is the spawn's timeout (None would wait for ever)."""
@@ -79,8 +82,8 @@ class Repl:
 def spawn(tmp_path):
     made: list[Repl] = []
 
-    def make(*args, history: Path | None = None, term: str = "xterm", timeout: float = 8) -> Repl:
-        r = Repl(args, history or tmp_path / "history", term, timeout)
+    def make(*args, history: Path | None = None, term: str = "xterm", timeout: float = 8, columns: int = 160, cwd=None) -> Repl:
+        r = Repl(args, history or tmp_path / "history", term, timeout, columns, cwd)
         made.append(r)
         return r
 
@@ -96,6 +99,17 @@ def test_prompt_answers_and_quit_on_a_dumb_terminal(spawn):
     time.sleep(0.3)  # a dumb prompt is drawn before the terminal is put in raw mode
     r.ask("choose(box2).", r"choose\(box2\): YES")
     r.ask("?- choose(X).", r"choose\(box1\): \w+\r\nchoose\(box2\): YES\r\nchoose\(box3\)")
+    assert r.quit() == 0
+
+
+def test_the_banner_is_wrapped_at_word_boundaries_at_110_columns(spawn):
+    r = spawn("programs/paper/example2.delp", columns=110, cwd=ROOT)
+    r.expect("Ctrl-D leaves")
+    lines = [line.rstrip() for line in re.sub(_ESC, "", r.child.before + r.child.after).split("\r\n") if line.strip()]
+    r.prompt()
+    # the terminal would have broken "specificity" at column 110; the banner ends its line before it
+    assert lines[0].endswith("criterion") and lines[1] == "specificity)"
+    assert all(len(line) <= 110 for line in lines)
     assert r.quit() == 0
 
 
@@ -160,6 +174,42 @@ def test_multi_line_input_submits_only_when_complete(spawn):
     assert r.quit() == 0
 
 
+UNFINISHED = "the clause or query is not finished: end it with '.'"
+
+
+def test_enter_on_an_empty_line_says_what_an_unfinished_query_needs(spawn):
+    r = spawn(BIRDS)
+    r.prompt()
+    r.child.send("flies(tweety)\r")
+    r.expect(r"\|")  # the continuation prompt
+    r.child.send("\r")  # an empty continuation line: the hint, once, however often Enter is pressed
+    r.expect(re.escape(UNFINISHED))
+    r.child.send("\r\r.\r")
+    r.expect(r"flies\(tweety\): YES")
+    assert UNFINISHED not in r.child.before
+    r.prompt()
+    r.child.send(":assert ~flies(X) -<\r\r")
+    r.expect(re.escape("the clauses of :assert are not finished: end each one with '.'"))
+    r.ask("  broken_wing(X).", r"asserted: ~flies\(X\) -< broken_wing\(X\)\.")
+    assert r.quit() == 0
+
+
+def test_a_pasted_clause_with_a_blank_line_still_reads(spawn):
+    r = spawn(BIRDS)
+    r.prompt()
+    # a bracketed paste (what terminals send for a paste) is inserted as it is: no hint, no input run early
+    r.child.send("\x1b[200~:assert ~flies(X) -<\r\r    broken_wing(X).\rbroken_wing(tweety).\x1b[201~")
+    r.expect(drawn("broken_wing(tweety)."))
+    r.ask("", r"asserted: broken_wing\(tweety\)\.")
+    assert "not finished" not in r.child.before
+    # pasted as keys (a terminal without bracketed paste): the blank line is left out, the clause reads the same
+    r.child.send(":retract ~flies(X) -<\r\r    broken_wing(X).\r")
+    r.expect(r"retracted: ~flies\(X\) -< broken_wing\(X\)\.")
+    r.prompt()
+    r.ask("flies(tweety).", r"flies\(tweety\): YES")
+    assert r.quit() == 0
+
+
 def slow_program(path: Path, n: int = 14) -> Path:
     """Arguments for q_n double at every step: q_i follows from q_(i-1) directly or through r_(i-1).
 
@@ -190,9 +240,10 @@ def test_ctrl_c_interrupts_a_slow_query_and_keeps_the_program(spawn, tmp_path):
     r.ask("extra.", r"extra: YES")  # the session's change survived
     r.ask(":listing q1", r"q1 -< q0\.\r\nq1 -< r0\.")
     assert r.quit() == 0
+    assert "Traceback" not in r.log.getvalue()
 
 
-def test_ctrl_c_at_the_prompt_clears_the_input(spawn):
+def test_ctrl_c_at_the_prompt_clears_the_input_and_ctrl_d_leaves_cleanly(spawn):
     r = spawn(BIRDS)
     r.prompt()
     r.child.send("flies(twe")
@@ -200,7 +251,18 @@ def test_ctrl_c_at_the_prompt_clears_the_input(spawn):
     r.child.send("\x03")
     r.prompt()
     r.ask("flies(opus).", r"flies\(opus\): NO")
-    assert r.quit() == 0
+    r.child.send("flies(\r")  # an input over two lines is cleared whole
+    r.expect(r"\|")
+    r.child.send("\x03")
+    r.prompt()
+    r.child.send("\x03")  # at an empty prompt: nothing happens, the session goes on
+    r.prompt()
+    r.ask("flies(tweety).", r"flies\(tweety\): YES")
+    r.child.send("\x04")
+    r.expect(pexpect.EOF)
+    r.child.close()
+    assert r.child.exitstatus == 0
+    assert "Traceback" not in r.log.getvalue() and "interrupted" not in r.log.getvalue()
 
 
 def test_assert_retract_and_requery(spawn):
