@@ -20,6 +20,8 @@ from .budget import Budget, Meter, no_cyclic_gc
 from .closure import Closure
 from .conflict import Conflicts
 from .consistency import consequences
+from .context import Context, ContextReport
+from .context import apply as apply_context
 from .criteria import CRITERIA, Criterion, GeneralizedSpecificity, RulePriority, transitive_priorities
 from .dialectic import Dialectic, Mark, Node
 from .errors import BudgetExceeded, ContradictoryStrictPart, QueryError
@@ -41,6 +43,7 @@ def natural_key(c: Const) -> tuple:
 
 
 GROUNDINGS = ("auto", "demand", "full")
+CONTEXT_CACHE = 16  # contextual reasoners kept per reasoner (the most recently used)
 TWIN_MIN_ROOTS = 8  # roots on one side from which a plain query looks for twins (fewer: checks cost more)
 AUTO_FULL_LIMIT = 1_000  # ground rule instances up to which "auto" grounds the whole program at once (docs/benchmarks.md)
 
@@ -75,6 +78,9 @@ class Reasoner:
         self.budget = budget or Budget()
         self.meter = Meter(self.budget)
         self.criterion_name = criterion
+        self.grounding_asked = grounding
+        self.context_report: ContextReport | None = None  # set on a reasoner made by `under`
+        self._contexts: dict[Context, Reasoner] = {}
         self._grounder: DemandGrounder | None = None
         self._pi: dict | None = None
         self._full: GroundProgram | None = None
@@ -140,6 +146,26 @@ class Reasoner:
         self._twin_memo: dict = {}  # per argument: its shape and constants (`Twins`), shared by queries
         self._plain: dict[tuple[Literal, bool], Answer] = {}  # answers of plain queries (no trees), memoized
         self.universe = tuple(sorted(self.gp.universe, key=natural_key))
+        self._constants = frozenset(self.gp.universe)  # the language test, O(arity) per query
+
+    # --- contexts -----------------------------------------------------------------------------------
+    def under(self, context: Context | Iterable[str | tuple[str, str]]) -> "Reasoner":
+        """The reasoner of the program as ``context`` changes it (`delp.context`): its queries are this
+        program's contextual queries; `context_report` says what the context added, left out and ignored.
+        This reasoner and its program are unchanged.  Made with the same criterion, budget and grounding,
+        and kept for reuse (the `CONTEXT_CACHE` most recently used contexts)."""
+        ctx = context if isinstance(context, Context) else Context.parse(context)
+        if not ctx:
+            return self
+        got = self._contexts.pop(ctx, None)
+        if got is None:
+            program, report = apply_context(self.program, ctx)
+            got = Reasoner(program, self.criterion_name, self.budget, self.grounding_asked)
+            got.context_report = report
+            while len(self._contexts) >= CONTEXT_CACHE:
+                self._contexts.pop(next(iter(self._contexts)))
+        self._contexts[ctx] = got  # most recent last
+        return got
 
     def _demand(self, lit: Literal) -> None:
         """Ground what ``lit`` can reach (demand mode) and let every memo take it in."""
@@ -171,7 +197,7 @@ class Reasoner:
     def in_language(self, lit: Literal) -> bool:
         if lit.signature not in self.gp.signatures and not self._is_builtin(lit):
             return False
-        known = set(self.gp.universe)
+        known = self._constants
         return all(a in known for a in lit.args if type(a) is Const)
 
     @staticmethod

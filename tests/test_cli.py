@@ -187,3 +187,61 @@ def test_stats_report_the_reasoners_own_counts():
     assert f"statuses searched {s['queries_searched']:,}, read off by symmetry {s['statuses_by_symmetry']:,}" in out
     demand = run("query", EX2, "choose(box1)", "--grounding", "demand", "--stats").stderr
     assert "grounding on demand" in demand
+
+
+def _slow(tmp_path) -> str:
+    # arguments for q16 double at every step: far more work than the test waits for
+    lines = ["q0."]
+    for i in range(1, 17):
+        lines += [f"q{i} -< q{i - 1}.", f"q{i} -< r{i - 1}.", f"r{i - 1} -< q{i - 1}."]
+    f = tmp_path / "slow.delp"
+    f.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return str(f)
+
+
+@pytest.mark.parametrize("command", [["query", "{f}", "q16"], ["check", "{f}"]])
+def test_ctrl_c_exits_130_with_one_line(tmp_path, command):
+    import signal
+    import time
+
+    f = _slow(tmp_path) if command[0] == "query" else str(tmp_path / "g.delp")
+    if command[0] == "check":  # 40^4 ground rules: loading alone runs long
+        (tmp_path / "g.delp").write_text(
+            " ".join(f"c(k{i})." for i in range(40)) + "\nr(A, B, C, D) -< c(A), c(B), c(C), c(D).\n", encoding="utf-8"
+        )
+    args = [a.format(f=f) for a in command] + ["--max-arguments", "100000000", "--max-candidates", "100000000",
+                                                "--max-seconds", "600", "--max-memory", "inf"]
+    p = subprocess.Popen(_delp() + args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.5)  # let it start its work (an earlier signal would only end it sooner: same outcome)
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    assert p.returncode == 130, err
+    assert err.strip() == "interrupted" and out == ""  # not click's "Aborted!", no traceback
+
+
+def test_a_closed_output_pipe_ends_quietly_with_141(tmp_path):
+    f = tmp_path / "many.delp"
+    # 6,000 answers (about 80 kB): more than a pipe holds, so delp is still writing when the reader leaves
+    f.write_text("\n".join(f"p(c{i})." for i in range(6_000)) + "\n", encoding="utf-8")
+    p = subprocess.Popen(_delp() + ["query", str(f), "p(X)"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert p.stdout is not None
+    first = p.stdout.readline()
+    p.stdout.close()  # the reader goes away, as `| head -1` does
+    err = p.stderr.read().decode() if p.stderr else ""
+    p.wait(timeout=60)
+    assert first == b"p(c0): YES\n"
+    assert p.returncode == 141 and "Traceback" not in err and err == ""
+
+
+def test_every_budget_hint_names_an_option_that_exists():
+    import re
+
+    from delp import budget as budget_module
+    from delp import criteria, demand, grounding, reasoner
+
+    help_text = run("query", "--help").output
+    sources = "".join(open(m.__file__, encoding="utf-8").read() for m in (budget_module, criteria, demand, grounding, reasoner))
+    hinted = set(re.findall(r"raise (--[a-z-]+)", sources))
+    assert hinted >= {"--max-seconds", "--max-arguments", "--max-ground-rules", "--max-memory"}
+    for option in hinted:
+        assert option in help_text, option

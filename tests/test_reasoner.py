@@ -119,3 +119,43 @@ def test_non_defeaters_in_the_trees_of_answers():
     assert [(n.attacker, n.attacked) for n in got[a]] == [(b, a)]
     assert got[b] == ()
     assert got[a] == r.non_defeaters(a)
+
+
+# --- a query cut short during demand-driven grounding ------------------------------------------------
+CONE = "\n".join(
+    [" ".join(f"c(k{i})." for i in range(10)),
+     "r(X, Y, Z) -< c(X), c(Y), c(Z).",  # 1,000 instances
+     "t -< r(X, Y, Z).",  # t's cone holds all of them
+     "s(X) -< c(X).", "~s(k1) -< c(k1), c(k2)."]
+)
+
+
+def test_a_demand_cut_short_leaves_no_part_of_a_cone_behind():
+    from delp import Budget, BudgetExceeded
+
+    r = Reasoner(Program.from_text(CONE), budget=Budget(max_ground_rules=500), grounding="demand")
+    with pytest.raises(BudgetExceeded, match="ground rule instances"):
+        r.query("t")
+    assert r.resets == 1
+    # the next queries see a whole program: the same answers, explanations and ground program as a
+    # reasoner that never met the exceeded budget (~s(k1) is more specific: it uses c(k2) too)
+    fresh = Reasoner(Program.from_text(CONE), budget=Budget(max_ground_rules=500), grounding="demand")
+    for q in ("s(k1)", "s(k3)", "~s(k1)"):
+        got, want = r.query(q, explain=True), fresh.query(q, explain=True)
+        assert got.status == want.status
+        assert [str(a) for a in got.arguments] == [str(a) for a in want.arguments]
+    assert r.query("s(k1)").status is Status.NO and r.query("s(k3)").status is Status.YES
+    assert r.stats()["ground_rules"] == fresh.stats()["ground_rules"]
+
+
+def test_arguments_from_before_a_reset_are_refused():
+    from delp import Budget, BudgetExceeded
+
+    r = Reasoner(Program.from_text(CONE), budget=Budget(max_ground_rules=500), grounding="demand")
+    (old,) = r.arguments("s(k3)")
+    with pytest.raises(BudgetExceeded):
+        r.query("t")
+    with pytest.raises(QueryError, match="started afresh"):
+        r.defeaters(old)
+    (new,) = r.arguments("s(k3)")
+    assert r.defeaters(new) == ()
