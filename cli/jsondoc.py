@@ -1,0 +1,177 @@
+"""The JSON documents of `delp query --format json` and `delp args --format json` (docs/json-schema.json).
+
+Each function builds plain data (dicts, lists, strings, numbers, booleans, None) from the engine's results,
+with the names of a `Namer`; `results_json` and `arguments_document_json` serialise a whole document.
+No rich and no click here: this module is meant to serve the same documents over HTTP as well.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Mapping, Sequence
+
+from delp import Answer, Argument, GroundRule, Literal, TreeNode
+
+from .present_common import FactLabels, Namer, NotDefeaters, reason
+
+JSON_SCHEMA_VERSION = 1
+
+
+def rule_json(r: GroundRule) -> dict:
+    d = r.display
+    return {
+        "label": r.label,
+        "text": d.text(),
+        "kind": r.kind.value,
+        "head": str(d.head),
+        "body": [str(b) for b in d.body],
+    }
+
+
+def argument_json(a: Argument, namer: Namer, *, derivation: bool = False, fact_labels: FactLabels | None = None) -> dict:
+    out: dict = {
+        "name": namer.name(a),
+        "conclusion": str(a.conclusion),
+        "strict": not a.rules,
+        "rules": [rule_json(r) for r in a.rules],
+    }
+    if derivation:
+        steps: list[dict] = []
+        for st in a.derivation:
+            if st.rule is None:
+                lab = (fact_labels or {}).get(st.literal)
+                steps.append({"literal": str(st.literal), "kind": "fact", "label": lab, "rule": None})
+            else:
+                steps.append({"literal": str(st.literal), "kind": st.rule.kind.value, "label": st.rule.label, "rule": rule_json(st.rule)})
+        out["derivation"] = steps
+    return out
+
+
+def tree_json(root: TreeNode, namer: Namer, *, not_defeaters: NotDefeaters | None = None) -> dict:
+    def node(n: TreeNode, parent: TreeNode | None) -> dict:
+        j: dict = {
+            "argument": namer.name(n.argument),
+            "conclusion": str(n.argument.conclusion),
+            "mark": n.mark.value,
+            "defeat": None,
+            "pruned": n.pruned,
+            "children": [],
+            "rejected": [
+                {
+                    "argument": namer.name(a),
+                    "conclusion": str(a.conclusion),
+                    "kind": k.value,
+                    "attacked": namer.name(s),
+                    "at": str(s.conclusion),
+                    "condition": why.value,
+                }
+                for a, k, s, why in n.rejected
+            ],
+        }
+        if parent is not None and n.kind is not None and n.attacked is not None:
+            j["defeat"] = {
+                "kind": n.kind.value,
+                "of": namer.name(parent.argument),
+                "attacked": namer.name(n.attacked),
+                "at": str(n.attacked.conclusion),
+            }
+        if not_defeaters is not None:
+            j["not_defeaters"] = [
+                {
+                    "argument": namer.name(nd.attacker),
+                    "conclusion": str(nd.attacker.conclusion),
+                    "attacked": namer.name(nd.attacked),
+                    "at": str(nd.attacked.conclusion),
+                }
+                for nd in not_defeaters.get(n.argument, ())
+            ]
+        return j
+
+    out = node(root, None)
+    stack = [(root, out)]
+    while stack:
+        n, j = stack.pop()
+        for c in n.children:
+            cj = node(c, n)
+            j["children"].append(cj)
+            stack.append((c, cj))
+    return out
+
+
+def answer_json(
+    ans: Answer,
+    namer: Namer,
+    explain: bool = False,
+    *,
+    not_defeaters: NotDefeaters | None = None,
+    ascii_only: bool = False,
+) -> dict:
+    if explain:
+        namer.visit_answer(ans, rejected=True, not_defeaters=not_defeaters)
+    d: dict = {
+        "query": str(ans.query),
+        "answer": ans.status.value,
+        "warranted_by": namer.name(ans.warranting) if ans.warranting is not None else None,
+    }
+    if explain:
+        d["reason"] = reason(ans, namer, ascii_only=ascii_only)
+        d["in_language"] = ans.in_language
+        d["builtin"] = ans.builtin
+        d["full"] = ans.full
+        d["arguments"] = [namer.name(a) for a in ans.arguments]
+        d["complement_arguments"] = [namer.name(a) for a in ans.complement_arguments]
+        d["trees"] = [tree_json(t, namer, not_defeaters=not_defeaters) for t in ans.trees]
+    return d
+
+
+def arguments_table_json(namer: Namer, *, derivation: bool = False, fact_labels: FactLabels | None = None) -> list[dict]:
+    return [argument_json(a, namer, derivation=derivation, fact_labels=fact_labels) for a in list(namer.names)]
+
+
+def results_json(
+    results: Sequence[dict], namer: Namer, explain: bool, *, derivation: bool = False, fact_labels: FactLabels | None = None
+) -> str:
+    doc: dict = {"schema": JSON_SCHEMA_VERSION, "results": list(results)}
+    doc["arguments"] = arguments_table_json(namer, derivation=derivation, fact_labels=fact_labels)
+    return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
+
+
+def arguments_document_json(
+    found: Sequence[tuple[Literal, Sequence[Argument]]],
+    namer: Namer,
+    *,
+    defeaters: Mapping[Argument, Sequence[tuple[Argument, str, Argument]]] | None = None,
+    not_defeaters: NotDefeaters | None = None,
+    derivation: bool = False,
+    fact_labels: FactLabels | None = None,
+) -> str:
+    """`delp args --format json`."""
+    lits = []
+    for lit, args in found:
+        for a in args:
+            namer.name(a)
+    for lit, args in found:
+        entry: dict = {"literal": str(lit), "arguments": [namer.name(a) for a in args]}
+        if defeaters is not None:
+            entry["defeaters"] = {
+                namer.name(a): [
+                    {"argument": namer.name(b), "kind": k, "attacked": namer.name(s), "at": str(s.conclusion)}
+                    for b, k, s in defeaters.get(a, ())
+                ]
+                for a in args
+            }
+            entry["not_defeaters"] = {
+                namer.name(a): [
+                    {"argument": namer.name(nd.attacker), "attacked": namer.name(nd.attacked), "at": str(nd.attacked.conclusion)}
+                    for nd in (not_defeaters or {}).get(a, ())
+                ]
+                for a in args
+            }
+        lits.append(entry)
+    doc = {
+        "schema": JSON_SCHEMA_VERSION,
+        "literals": lits,
+        "arguments": arguments_table_json(namer, derivation=derivation, fact_labels=fact_labels),
+    }
+    return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
+
