@@ -18,7 +18,7 @@ engine, so nothing here can change or recompute an answer.
 
 from __future__ import annotations
 
-from .dot import answers_dot
+from .dot import ROW_WIDTH, answers_dot, drawings
 from .jsondoc import (
     JSON_SCHEMA_VERSION,
     answer_json,
@@ -88,5 +88,5 @@ __all__ = [
     "JSON_SCHEMA_VERSION", "answer_json", "argument_json", "arguments_document_json", "arguments_table_json",
     "results_json", "rule_json", "tree_json",
     # dot
-    "answers_dot",
+    "ROW_WIDTH", "answers_dot", "drawings",
 ]

@@ -160,4 +160,5 @@ def test_text_and_dot_render_any_answer(text, query, width, ascii_only, full):
     marks = sum(1 for t in ans.trees for _ in _walk(t))
     dot = present.answers_dot([ans], namer, ascii_only=ascii_only)
     assert dot.count("mark=") == marks
-    assert dot.count(" -> ") == marks - len(ans.trees)
+    # one edge per defeat (the invisible edges only lay the trees out in rows)
+    assert sum(1 for l in dot.splitlines() if " -> " in l and "style=invis" not in l) == marks - len(ans.trees)
