@@ -34,6 +34,7 @@ from .present_common import (
     ASCII,
     SYMBOLS,
     UNICODE,
+    UNSETTLED,
     FactLabels,
     Glyphs,
     Namer,
@@ -48,6 +49,7 @@ from .present_common import (
     mark_glyph,
     name_list,
     outcome,
+    outcome_text,
     preorder,
     reason,
     rule_text,
@@ -75,9 +77,9 @@ from .text import (
 
 __all__ = [
     # present_common
-    "ASCII", "SYMBOLS", "UNICODE", "FactLabels", "Glyphs", "Namer", "NotDefeaters", "answer_line",
+    "ASCII", "SYMBOLS", "UNICODE", "UNSETTLED", "FactLabels", "Glyphs", "Namer", "NotDefeaters", "answer_line",
     "argument_text", "ground_program_text", "glyphs", "instances_summary", "label_text", "listing_lines",
-    "mark_glyph", "name_list", "outcome", "preorder", "reason", "rule_text", "stats_text", "status_line",
+    "mark_glyph", "name_list", "outcome", "outcome_text", "preorder", "reason", "rule_text", "stats_text", "status_line",
     # layout
     "AsciiOnly", "Hanging", "Piece", "prose", "words",
     # text

@@ -182,14 +182,34 @@ def stats_text(seconds: dict[str, float], counts: dict[str, int], grounding: str
     return "\n".join(lines)
 
 
+UNSETTLED = "defeated or blocked"  # the outcome of a pruned node whose undefeated defeaters shown all block it
+
+
 def outcome(node: TreeNode) -> str:
-    """'undefeated', 'defeated' (some undefeated proper defeater) or 'blocked' (only blocking ones)."""
+    """How a node of a marked dialectical tree ends up, claiming only what its tree establishes.
+
+    A node is defeated (marked D) iff some defeater of it (a child) is undefeated; all the tools call it
+    *defeated* when one of those is a proper defeater and *blocked* when they are all blocking ones.
+    Marks are the same in pruned and full trees, so an undefeated proper defeater shown settles
+    'defeated'.  'blocked' is about every undefeated defeater, so it needs them all: a pruned node (its
+    search stopped at the first undefeated defeater, the others not explored) whose undefeated defeaters
+    shown are blocking ones is only known to be `UNSETTLED` ("defeated or blocked") — an unexplored
+    defeater may be an undefeated proper one.  Returns 'undefeated', 'defeated', 'blocked' or UNSETTLED.
+    """
     if node.mark is Mark.UNDEFEATED:
         return "undefeated"
     winners = [c for c in node.children if c.mark is Mark.UNDEFEATED]
-    if winners and all(c.kind is DefeatKind.BLOCKING for c in winners):
+    if any(c.kind is DefeatKind.PROPER for c in winners):
+        return "defeated"
+    if winners and not node.pruned:
         return "blocked"
-    return "defeated"
+    return UNSETTLED
+
+
+def outcome_text(node: TreeNode) -> str:
+    """`outcome` as a tree's root shows it: UNSETTLED says why it is not settled."""
+    o = outcome(node)
+    return f"{o} (a blocking defeater stands; others unexplored)" if o == UNSETTLED else o
 
 
 def _verdict(words: set[str]) -> str:
@@ -231,7 +251,7 @@ def reason(ans: Answer, namer: Namer, *, ascii_only: bool = False) -> str:
     pro, con = list(ans.arguments), list(ans.complement_arguments)
     if not pro and not con:
         return f"neither is warranted: there is no argument for {q} nor for {c}"
-    groups: dict[str, list[Argument]] = {"blocked": [], "defeated": []}
+    groups: dict[str, list[Argument]] = {"blocked": [], "defeated": [], UNSETTLED: []}
     for a in pro + con:
         t = roots.get(a)
         if t is not None and t.mark is Mark.DEFEATED:
@@ -245,8 +265,13 @@ def reason(ans: Answer, namer: Namer, *, ascii_only: bool = False) -> str:
         body = f"every argument for {q} ({nl(pro)}) is {verdict}, and there is none for {c}"
     else:
         body = f"every argument for {c} ({nl(con)}) is {verdict}, and there is none for {q}"
-    if verdict == "defeated or blocked":
-        body += f" (blocked: {nl(groups['blocked'])}; defeated: {nl(groups['defeated'])})"
+    if words == {UNSETTLED}:
+        body += " (each has an undefeated blocking defeater; its other defeaters were not explored)"
+    elif verdict == "defeated or blocked":
+        shown = [f"{k}: {nl(groups[k])}" for k in ("blocked", "defeated") if groups[k]]
+        if groups[UNSETTLED]:
+            shown.append(f"an undefeated blocking defeater stands, the others not explored: {nl(groups[UNSETTLED])}")
+        body += " (" + "; ".join(shown) + ")"
     elif verdict == "blocked":
         body += " (each by an undefeated blocking defeater)"
     return f"neither is warranted: {body}"

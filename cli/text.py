@@ -26,7 +26,7 @@ from .present_common import (
     label_text,
     mark_glyph,
     name_list,
-    outcome,
+    outcome_text,
     preorder,
     reason,
 )
@@ -152,7 +152,8 @@ def node_label(n: TreeNode, parent: TreeNode | None, namer: Namer, ascii_only: b
         (str(n.argument.conclusion), ""),
     ]
     if parent is None:
-        pieces.append(("  " + outcome(n), MARK_STYLE[n.mark].replace("bold ", "")))
+        pieces.append(("  ", ""))
+        pieces += words(outcome_text(n), MARK_STYLE[n.mark].replace("bold ", ""))
     else:
         pieces += _defeat_pieces(n, parent, namer)
     if n.pruned:

@@ -178,14 +178,25 @@ def test_reasons():
     assert reason_of(CLASSIC / "birds.delp", "flies(tweety)") == "flies(tweety) is warranted: A1 supports it and has no defeaters"
     assert reason_of(CLASSIC / "birds.delp", "flies(opus)").startswith("its complement ~flies(opus) is warranted")
     assert "not in the language" in reason_of(CLASSIC / "birds.delp", "swims(tweety)")
+    # pruned, A3's search stops at its first undefeated (blocking) defeater: the others are unexplored, so
+    # A3 is not called blocked; the full tree shows that every argument is blocked
     blocked = reason_of(CLASSIC / "blocking.delp", "p")
     assert blocked == (
+        "neither is warranted: every argument for p (A1, A2) and for ~p (A3) is defeated or blocked "
+        "(blocked: A1, A2; an undefeated blocking defeater stands, the others not explored: A3)"
+    )
+    r = Reasoner(Program.from_files([CLASSIC / "blocking.delp"]))
+    assert present.reason(r.query("p", explain=True, full=True), present.Namer()) == (
         "neither is warranted: every argument for p (A1, A2) and for ~p (A3) is blocked "
         "(each by an undefeated blocking defeater)"
     )
     mixed = reason_of(PAPER / "example2.delp", "choose(box1)")
     assert mixed.startswith("neither is warranted: every argument for choose(box1) (A1–A7) and for ~choose(box1)")
-    assert "(blocked: " in mixed and "; defeated: " in mixed
+    # pruned: A1–A5 and A8–A10 meet an undefeated blocking defeater and the search stops there, so the
+    # reason does not call them blocked (--full finds an undefeated proper defeater of A10: tests/test_outcomes.py)
+    assert "(defeated: A6, A7, A11; an undefeated blocking defeater stands, the others not explored: " in mixed
+    full = present.reason(Reasoner(Program.from_files([PAPER / "example2.delp"])).query("choose(box1)", explain=True, full=True), present.Namer())
+    assert full.endswith("is defeated or blocked (blocked: A1–A5, A8, A9; defeated: A6, A7, A10, A11)")
     r = Reasoner(Program.from_text("a. b -< c. c -< d."))
     assert present.reason(r.query("b", explain=True), present.Namer()) == (
         "neither is warranted: there is no argument for b nor for ~b"
