@@ -54,9 +54,10 @@ def mark_glyph(mark: Mark, ascii_only: bool = False) -> str:
 class Namer:
     """Names arguments A1, A2, ... in order of first appearance (stable for the same input).
 
-    `visit_answers` fixes the order for a batch of answers: all their arguments and tree nodes first, and
-    only then (when asked) the candidates that were not admitted, so that asking for more detail only adds
-    names and never renames an argument.
+    `visit_answers` fixes the order for a batch of answers: the arguments of every answer (its query's, then
+    its complement's: the roots of its trees, which do not depend on pruning), then the other tree nodes,
+    and only then (when asked) the candidates that were not admitted, so that asking for more detail only
+    adds names and never renames an argument, and the roots keep their names with or without --full.
     """
 
     names: dict[Argument, str] = field(default_factory=dict)
@@ -80,11 +81,14 @@ class Namer:
         self, answers: Iterable[Answer], *, rejected: bool = False, not_defeaters: NotDefeaters | None = None
     ) -> None:
         answers = list(answers)
+        # the roots first — every answer's arguments for its query, then for the complement — which are
+        # the same whether the trees are pruned or full: A1..An name the same arguments in both views
         for ans in answers:
             for a in ans.arguments:
                 self.name(a)
             for a in ans.complement_arguments:
                 self.name(a)
+        for ans in answers:
             for t in ans.trees:
                 self.visit_tree(t)
         if rejected or not_defeaters:

@@ -13,7 +13,7 @@ stops at the first undefeated defeater it finds (cli/present_common.py `outcome`
   undefeated proper one, through rule (49), in the full tree).
 
 The tests compare every root (and every defeater of a root) of every query of the paper's programs with
-the full trees, and the one-line reasons with them.
+the full trees, and the one-line reasons with them; and the names of the roots across the two views.
 """
 
 from __future__ import annotations
@@ -157,3 +157,44 @@ def test_the_example2_summary_names_what_is_known():
         "defeated or blocked (defeated: A6, A7, A11; an undefeated blocking defeater stands, the others not "
         "explored: A1–A5, A8–A10)"
     )
+
+
+@pytest.mark.parametrize("path", PAPER, ids=lambda p: p.name)
+def test_the_roots_have_the_same_names_in_both_views(path):
+    """The query's own arguments (both sides, every instance) are named first, A1..An, in the answers'
+    order — which pruning does not change — so pruned and --full explanations agree on them."""
+    r = Reasoner(Program.from_files([path]))
+    for q in queries(r):
+        pruned, full = both_views(path, q)
+        names = []
+        for answers in (pruned, full):
+            namer = present.Namer()
+            namer.visit_answers(answers)
+            roots = [a for ans in answers for a in list(ans.arguments) + list(ans.complement_arguments)]
+            names.append({a: namer.name(a) for a in roots})
+            assert sorted(names[-1].values(), key=lambda n: int(n[1:])) == [f"A{i}" for i in range(1, len(roots) + 1)]
+        assert names[0] == names[1], (path.name, q)
+
+
+def test_the_text_names_the_roots_alike_with_and_without_full():
+    """Through the command: Example 2's choose(X) lists, answer by answer, the same "Arguments for ..."
+    sections (names and rules) whether the trees are pruned or full."""
+    from click.testing import CliRunner
+
+    from delp.cli.main import cli
+
+    def sections(extra: list[str]) -> list[str]:
+        args = ["query", str(ROOT / "programs" / "paper" / "example2.delp"), "choose(X)", "--explain", "--width", "200"]
+        out = CliRunner(env={"NO_COLOR": "1"}).invoke(cli, args + extra, catch_exceptions=False).output
+        kept, inside = [], False
+        for line in out.splitlines():
+            if line.startswith("Arguments for "):
+                inside = True
+            elif not line.startswith("  "):
+                inside = False
+            if inside:
+                kept.append(line)
+        return kept
+
+    pruned = sections([])
+    assert pruned and pruned == sections(["--full"])
