@@ -128,15 +128,29 @@ def arguments_table_json(namer: Namer, *, derivation: bool = False, fact_labels:
     return [argument_json(a, namer, derivation=derivation, fact_labels=fact_labels) for a in list(namer.names)]
 
 
-def results_json(
-    results: Sequence[dict], namer: Namer, explain: bool, *, derivation: bool = False, fact_labels: FactLabels | None = None
-) -> str:
-    doc: dict = {"schema": JSON_SCHEMA_VERSION, "results": list(results)}
-    doc["arguments"] = arguments_table_json(namer, derivation=derivation, fact_labels=fact_labels)
+def dumps(doc: dict) -> str:
+    """A document as `delp` prints it (indented, UTF-8 kept, one final newline)."""
     return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
 
 
-def arguments_document_json(
+def results_document(
+    results: Sequence[dict], namer: Namer, *, derivation: bool = False, fact_labels: FactLabels | None = None
+) -> dict:
+    """The `delp query --format json` document, as plain data: ``results`` (from `answer_json`, or a query's
+    ``instances``) and the table of every argument named so far."""
+    doc: dict = {"schema": JSON_SCHEMA_VERSION, "results": list(results)}
+    doc["arguments"] = arguments_table_json(namer, derivation=derivation, fact_labels=fact_labels)
+    return doc
+
+
+def results_json(
+    results: Sequence[dict], namer: Namer, explain: bool, *, derivation: bool = False, fact_labels: FactLabels | None = None
+) -> str:
+    """`results_document`, serialised (``explain`` is accepted for the callers' sake; the results say it)."""
+    return dumps(results_document(results, namer, derivation=derivation, fact_labels=fact_labels))
+
+
+def arguments_document(
     found: Sequence[tuple[Literal, Sequence[Argument]]],
     namer: Namer,
     *,
@@ -144,8 +158,8 @@ def arguments_document_json(
     not_defeaters: NotDefeaters | None = None,
     derivation: bool = False,
     fact_labels: FactLabels | None = None,
-) -> str:
-    """`delp args --format json`."""
+) -> dict:
+    """The `delp args --format json` document, as plain data."""
     lits = []
     for lit, args in found:
         for a in args:
@@ -168,10 +182,25 @@ def arguments_document_json(
                 for a in args
             }
         lits.append(entry)
-    doc = {
+    return {
         "schema": JSON_SCHEMA_VERSION,
         "literals": lits,
         "arguments": arguments_table_json(namer, derivation=derivation, fact_labels=fact_labels),
     }
-    return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
+
+
+def arguments_document_json(
+    found: Sequence[tuple[Literal, Sequence[Argument]]],
+    namer: Namer,
+    *,
+    defeaters: Mapping[Argument, Sequence[tuple[Argument, str, Argument]]] | None = None,
+    not_defeaters: NotDefeaters | None = None,
+    derivation: bool = False,
+    fact_labels: FactLabels | None = None,
+) -> str:
+    """`delp args --format json`: `arguments_document`, serialised."""
+    doc = arguments_document(
+        found, namer, defeaters=defeaters, not_defeaters=not_defeaters, derivation=derivation, fact_labels=fact_labels
+    )
+    return dumps(doc)
 

@@ -23,8 +23,11 @@ from .jsondoc import (
     JSON_SCHEMA_VERSION,
     answer_json,
     argument_json,
+    arguments_document,
     arguments_document_json,
     arguments_table_json,
+    dumps,
+    results_document,
     results_json,
     rule_json,
     tree_json,
@@ -87,8 +90,8 @@ __all__ = [
     "derivation_parts", "explain_renderables", "group", "lines_renderables", "lines_text", "node_label",
     "referenced_arguments", "rule_pieces", "rule_renderable", "tree_renderable", "why_not_items",
     # jsondoc
-    "JSON_SCHEMA_VERSION", "answer_json", "argument_json", "arguments_document_json", "arguments_table_json",
-    "results_json", "rule_json", "tree_json",
+    "JSON_SCHEMA_VERSION", "answer_json", "argument_json", "arguments_document", "arguments_document_json",
+    "arguments_table_json", "dumps", "results_document", "results_json", "rule_json", "tree_json",
     # dot
     "ROW_WIDTH", "answers_dot", "drawings",
 ]

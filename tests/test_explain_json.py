@@ -158,3 +158,27 @@ def test_marks_in_the_json_follow_the_marking_law():
             stack.extend(kids)
     assert n > 1000  # the full trees of Example 3 are large
     assert Mark.UNDEFEATED.value == "U"
+
+
+def test_the_documents_are_plain_data_and_print_as_delp_prints_them():
+    """cli/jsondoc.py builds plain dicts (for a server as much as for `delp`): `results_document` and
+    `arguments_document` survive a JSON round trip unchanged and are what `results_json` and
+    `arguments_document_json` print."""
+    from delp.cli import jsondoc
+
+    r = Reasoner(Program.from_files([f"{P}/example2.delp"]))
+    answers = r.query_instances("choose(X)", explain=True)
+    nd = r.non_defeaters_in(answers)
+    namer = present.Namer()
+    namer.visit_answers(answers, rejected=True, not_defeaters=nd)
+    results = [jsondoc.answer_json(a, namer, True, not_defeaters=nd) for a in answers]
+    doc = jsondoc.results_document(results, namer)
+    validate(doc)
+    assert json.loads(json.dumps(doc)) == doc
+    assert jsondoc.results_json(results, namer, True) == json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
+    args = r.arguments("pref(box2, box1)")
+    found = [(args[0].conclusion, args)]
+    namer = present.Namer()
+    adoc = jsondoc.arguments_document(found, namer)
+    assert json.loads(json.dumps(adoc)) == adoc
+    assert jsondoc.arguments_document_json(found, namer) == jsondoc.dumps(adoc)
