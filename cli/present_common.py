@@ -192,7 +192,7 @@ UNSETTLED = "defeated or blocked"  # the outcome of a pruned node whose undefeat
 def outcome(node: TreeNode) -> str:
     """How a node of a marked dialectical tree ends up, claiming only what its tree establishes.
 
-    A node is defeated (marked D) iff some defeater of it (a child) is undefeated; all the tools call it
+    A node is defeated (marked D) iff some defeater of it (a child) is undefeated; the explanation calls it
     *defeated* when one of those is a proper defeater and *blocked* when they are all blocking ones.
     Marks are the same in pruned and full trees, so an undefeated proper defeater shown settles
     'defeated'.  'blocked' is about every undefeated defeater, so it needs them all: a pruned node (its
