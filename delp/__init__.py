@@ -5,6 +5,7 @@ The public API is small and typed; the engine never prints.  See docs/api.md.
 
 from .answers import Answer, Argument, NonDefeat, Status, Step, TreeNode
 from .budget import Budget, no_cyclic_gc
+from .context import Context, ContextOp, ContextReport, ContextSet, InvalidContext
 from .dialectic import DefeatKind, Mark, Rejection
 from .errors import (
     BudgetExceeded,
@@ -31,12 +32,17 @@ __all__ = [
     "Builtin",
     "BuiltinOp",
     "Const",
+    "Context",
+    "ContextOp",
+    "ContextReport",
+    "ContextSet",
     "ContradictoryStrictPart",
     "DefeatKind",
     "DelpError",
     "DelpSyntaxError",
     "GroundRule",
     "Interrupted",
+    "InvalidContext",
     "Literal",
     "Mark",
     "NonDefeat",
