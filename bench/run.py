@@ -170,6 +170,9 @@ def main() -> None:
         "grounding.",
         "",
     ]
+    import context_query
+
+    lines += context_query.report(repeat=max(5, args.repeat))
     if not args.no_families:
         import arena_decision
         import families

@@ -216,8 +216,11 @@ class Reasoner:
         checks that enforce the time budget, made throughout argument construction, the tree search and long
         specificity comparisons).
         Safe to call from a signal handler or another thread; the reasoner stays usable, as after an
-        exceeded budget.  A query started afterwards is not affected."""
+        exceeded budget.  A query started afterwards is not affected.  It reaches the contextual reasoners
+        made by `under` too."""
         self.meter.interrupted = True
+        for sub in list(self._contexts.values()):
+            sub.interrupt()
 
     def query(self, query: str | Literal, full: bool = False, explain: bool = False, trees: bool | None = None) -> Answer:
         """Answer a ground query.

@@ -118,3 +118,14 @@ def test_contextual_reasoners_are_reused():
     assert r.under(Context.parse(["+ penguin(opus)."])) is a
     assert r.under([]) is r
     assert isinstance(Context.parse(["+ p."]).sets[0], ContextSet)
+
+
+def test_an_interrupt_reaches_the_contextual_reasoners():
+    from delp import Interrupted
+
+    r = Reasoner(BIRDS)
+    view = r.under(["+ penguin(opus)."])
+    r.interrupt()
+    assert view.meter.interrupted  # its running query would stop at the next budget check
+    with pytest.raises(Interrupted):
+        view.meter.tick_time()
