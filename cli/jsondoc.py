@@ -129,8 +129,89 @@ def arguments_table_json(namer: Namer, *, derivation: bool = False, fact_labels:
 
 
 def dumps(doc: dict) -> str:
-    """A document as `delp` prints it (indented, UTF-8 kept, one final newline)."""
-    return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
+    """A document as `delp` prints it (indented, UTF-8 kept, one final newline): the text of
+    ``json.dumps(doc, indent=2, ensure_ascii=False)``, written without recursion, so that a dialectical
+    tree of any depth can be printed (the standard encoder stops at the interpreter's recursion limit)."""
+    return encode(doc) + "\n"
+
+
+_INDENT = "  "
+
+
+def _scalar(v: object) -> str:
+    if isinstance(v, str):
+        return _encode_string(v)
+    if v is None:
+        return "null"
+    if v is True:
+        return "true"
+    if v is False:
+        return "false"
+    if isinstance(v, int):
+        return int.__repr__(v)
+    if isinstance(v, float):
+        if v != v:
+            return "NaN"
+        if v in (float("inf"), float("-inf")):
+            return "Infinity" if v > 0 else "-Infinity"
+        return float.__repr__(v)
+    raise TypeError(f"Object of type {type(v).__name__} is not JSON serializable")
+
+
+def _key(k: object) -> str:
+    if isinstance(k, str):
+        return _encode_string(k)
+    if isinstance(k, (bool, int, float)) or k is None:
+        return _encode_string(_scalar(k))
+    raise TypeError(f"keys must be str, int, float, bool or None, not {type(k).__name__}")
+
+
+_encode_string = json.encoder.encode_basestring  # type: ignore[attr-defined]
+
+
+def encode(value: object) -> str:
+    """``json.dumps(value, indent=2, ensure_ascii=False)``, iteratively (an explicit stack)."""
+    out: list[str] = []
+    # frames: (iterator over the container's items, depth, is a dict, items written so far)
+    stack: list[list] = []
+
+    def open_(v: object, depth: int) -> None:
+        if isinstance(v, dict):
+            if not v:
+                out.append("{}")
+                return
+            out.append("{")
+            stack.append([iter(v.items()), depth + 1, True, 0])
+        elif isinstance(v, (list, tuple)):
+            if not v:
+                out.append("[]")
+                return
+            out.append("[")
+            stack.append([iter(v), depth + 1, False, 0])
+        else:
+            out.append(_scalar(v))
+
+    open_(value, 0)
+    while stack:
+        frame = stack[-1]
+        it, depth, is_dict, n = frame
+        item = next(it, _END)
+        if item is _END:
+            stack.pop()
+            out.append("\n" + _INDENT * (depth - 1) + ("}" if is_dict else "]"))
+            continue
+        out.append(("," if n else "") + "\n" + _INDENT * depth)
+        frame[3] = n + 1
+        if is_dict:
+            k, v = item
+            out.append(_key(k) + ": ")
+            open_(v, depth)
+        else:
+            open_(item, depth)
+    return "".join(out)
+
+
+_END = object()
 
 
 def results_document(
