@@ -353,6 +353,16 @@ def check(file, includes, criterion, limits: Limits):
     click.echo(f"{file}: ok — Π is non-contradictory")
     for name, n in rows:
         click.echo(f"  {name:<26} {n}")
+    for rule in prog.rules:  # as SWI-Prolog: a named variable used once is usually a typo
+        single = rule.singletons()
+        if single:
+            where = f"{rule.position}: " if rule.position else ""
+            names = ", ".join(v.name for v in single)
+            click.echo(
+                f"{where}warning: singleton variable{'s' if len(single) > 1 else ''} {names} in {rule}\n"
+                f"hint: write _ (or a name starting with _, such as _{single[0].name}) for a variable meant to be used once",
+                err=True,
+            )
 
 
 @cli.command("ground")

@@ -17,7 +17,7 @@ from lark import Lark, Token, Transformer
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
 
 from .errors import DelpSyntaxError, ProgramError
-from .terms import Builtin, BuiltinOp, Const, Literal, Position, Priority, Rule, RuleKind, Var
+from .terms import ANONYMOUS, Builtin, BuiltinOp, Const, Literal, Position, Priority, Rule, RuleKind, Var
 
 _CMP = {
     "=": BuiltinOp.EQ,
@@ -92,13 +92,18 @@ class _Build(Transformer):
     def __init__(self, source: str) -> None:
         super().__init__()
         self.source = source
+        self.anonymous = 0  # `_` met so far in the current statement
 
     def _pos(self, tok_or_meta) -> Position:
         return Position(self.source, tok_or_meta.line, tok_or_meta.column)
 
     # terms
     def var(self, items):
-        return Var(str(items[0]))
+        name = str(items[0])
+        if name == "_":  # each `_` is a variable of its own (Prolog's anonymous variable)
+            self.anonymous += 1
+            return Var(f"{ANONYMOUS}{self.anonymous}")
+        return Var(name)
 
     def name_const(self, items):
         return Const(str(items[0]))
@@ -157,6 +162,7 @@ class _Build(Transformer):
         body_items = tuple(_body_item(b) for b in body)
         if kind is RuleKind.STRICT and not body_items and body == ():
             kind = RuleKind.FACT  # `a <- true.` is a fact
+        self.anonymous = 0  # the next statement numbers its own `_` from 1
         return Rule(head.value, body_items, kind, label.value if label else None, position)
 
     def fact(self, items):
@@ -181,6 +187,7 @@ class _Build(Transformer):
 
     def query(self, items):
         lits = [i for i in items if isinstance(i, _Located)]
+        self.anonymous = 0
         return lits[0]
 
 
@@ -258,6 +265,7 @@ def _run(text: str, source: str, start: str):
     lark, build = _parser()
     with _LOCK:
         build.source = source
+        build.anonymous = 0
         try:
             return lark.parse(text, start=start)
         except UnexpectedInput as e:

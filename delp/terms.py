@@ -27,10 +27,14 @@ class Position:
         return f"{self.source}:{self.line}:{self.column}"
 
 
+ANONYMOUS = "_#"  # the name prefix of the anonymous variables `_` (numbered per statement: `_#1`, `_#2`, ...)
+
+
 @final
 @dataclass(frozen=True, slots=True, order=True)
 class Var:
-    """A logic variable (`X`, `_Y`).  Variables are local to one rule."""
+    """A logic variable (`X`, `_Y`).  Variables are local to one rule.  Each `_` of a rule is a variable
+    of its own, named ``_#1``, ``_#2``, ... in order (a name no one can write) and printed ``_``."""
 
     name: str
 
@@ -38,7 +42,11 @@ class Var:
         return hash(self.name)
 
     def __str__(self) -> str:
-        return self.name
+        return "_" if self.name.startswith(ANONYMOUS) else self.name
+
+    @property
+    def anonymous(self) -> bool:
+        return self.name.startswith(ANONYMOUS)
 
 
 @final
@@ -230,6 +238,17 @@ class Rule:
             for v in b.variables():
                 out.setdefault(v, None)
         return tuple(out)
+
+    def singletons(self) -> tuple[Var, ...]:
+        """The named variables that occur once in the rule (neither `_` nor a name starting with `_`):
+        usually a typing mistake, as SWI-Prolog warns."""
+        count: dict[Var, int] = {}
+        for part in (self.head, *self.body):
+            terms = part.args if type(part) is Literal else (part.left, part.right)  # type: ignore[union-attr]
+            for t in terms:
+                if type(t) is Var:
+                    count[t] = count.get(t, 0) + 1
+        return tuple(v for v, n in count.items() if n == 1 and not v.name.startswith("_"))
 
     def text(self) -> str:
         """The rule without label or final dot: ``head -< b1, b2``."""

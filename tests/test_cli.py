@@ -245,3 +245,13 @@ def test_every_budget_hint_names_an_option_that_exists():
     assert hinted >= {"--max-seconds", "--max-arguments", "--max-ground-rules", "--max-memory"}
     for option in hinted:
         assert option in help_text, option
+
+
+def test_check_warns_about_singleton_variables(tmp_path):
+    f = tmp_path / "s.delp"
+    f.write_text("e(a, b).\nhas_out(X) -< e(X, Y).\nok(X) -< e(X, _Y), e(_, X).\n", encoding="utf-8")
+    p = subprocess.run(_delp() + ["check", str(f)], capture_output=True, text=True, timeout=60)
+    # a warning, not an error: exit 0, the counts on stdout; Y is used once in line 2; _Y and _ are meant so
+    assert p.returncode == 0 and "ok" in p.stdout
+    assert p.stderr.count("warning:") == 1
+    assert f"{f}:2:1: warning: singleton variable Y in has_out(X) -< e(X, Y)." in p.stderr

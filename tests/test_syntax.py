@@ -2,7 +2,7 @@
 
 import pytest
 
-from delp import DelpSyntaxError, ProgramError
+from delp import DelpSyntaxError, Program, ProgramError
 from delp.syntax import parse_query, parse_statements
 from delp.terms import Builtin, BuiltinOp, Priority, RuleKind
 
@@ -106,3 +106,41 @@ def test_builtin_misuse(text, fragment):
     with pytest.raises(ProgramError) as e:
         parse_statements(text, "bad.delp")
     assert fragment in str(e.value) and "bad.delp:1:" in str(e.value)
+
+
+# --- anonymous variables ----------------------------------------------------------------------------
+def test_each_underscore_is_a_variable_of_its_own():
+    from delp import Reasoner
+
+    # e(_, _) is e(A, B), not e(X, X): with only e(a, b) the rule still applies (Prolog's reading)
+    p = Program.from_text("e(a, b). linked -< e(_, _). loop -< e(X, X).")
+    r = Reasoner(p)
+    assert r.query("linked").status.value == "YES"
+    assert r.query("loop").status.value == "UNDECIDED"  # no e(X, X): no argument either way
+    rule = p.rules[1]
+    assert len(rule.variables()) == 2 and all(v.anonymous for v in rule.variables())
+
+
+def test_anonymous_variables_print_as_underscore_and_parse_back_equal():
+    p = Program.from_text("p(X) -< q(X, _), r(_, X).\ns(_).")
+    assert str(p) == "p(X) -< q(X, _), r(_, X).\ns(_).\n"
+    assert Program.from_text(str(p)) == p
+
+
+def test_a_named_underscore_variable_is_one_variable():
+    from delp import Reasoner
+
+    r = Reasoner(Program.from_text("e(a, b). loop -< e(_X, _X)."))
+    assert r.query("loop").status.value == "UNDECIDED"
+
+
+def test_anonymous_variables_in_a_query_range_independently():
+    from delp import Reasoner
+
+    r = Reasoner(Program.from_text("e(a, b)."))
+    assert [str(l) for l in r.instances("e(_, _)")] == ["e(a, a)", "e(a, b)", "e(b, a)", "e(b, b)"]
+
+
+def test_singletons_are_the_named_variables_used_once():
+    (rule,) = Program.from_text("h(X) -< e(X, Y), f(_Z), g(_), X != W.").rules
+    assert [v.name for v in rule.singletons()] == ["Y", "W"]
