@@ -8,7 +8,7 @@ No rich and no click here: this module is meant to serve the same documents over
 from __future__ import annotations
 
 import json
-from typing import Mapping, Sequence
+from typing import Any, Mapping, Sequence
 
 from delp import Answer, Argument, GroundRule, Literal, TreeNode
 
@@ -195,7 +195,7 @@ def encode(value: object) -> str:
     while stack:
         frame = stack[-1]
         it, depth, is_dict, n = frame
-        item = next(it, _END)
+        item: Any = next(it, _END)
         if item is _END:
             stack.pop()
             out.append("\n" + _INDENT * (depth - 1) + ("}" if is_dict else "]"))

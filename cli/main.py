@@ -18,7 +18,6 @@ import click
 from rich.console import Console
 
 from delp import Answer, DelpError, Literal, Program, Reasoner, no_cyclic_gc
-from delp.source import DEFAULT_MAX_INPUT_BYTES
 
 from . import present
 from .options import Limits, budget_options, limit_options
@@ -95,8 +94,10 @@ def program_options(f):
     return f
 
 
-def load_program(file: str, includes: Sequence[str], max_input_bytes: int = DEFAULT_MAX_INPUT_BYTES) -> Program:
-    return Program.from_files([file, *includes], max_input_bytes)
+def load_program(file: str, includes: Sequence[str], limits: Limits | None = None) -> Program:
+    """Read and parse the program, under the input cap and the time and memory budgets."""
+    limits = limits or Limits()
+    return Program.from_files([file, *includes], limits.max_input_bytes, limits.budget)
 
 
 def load_reasoner(
@@ -104,7 +105,7 @@ def load_reasoner(
 ) -> tuple[Program, Reasoner]:
     """Load, ground and check, or report the error and exit."""
     try:
-        prog = load_program(file, includes, limits.max_input_bytes)
+        prog = load_program(file, includes, limits)
         return prog, Reasoner(prog, criterion, limits.budget, grounding=grounding)
     except DelpError as e:
         fail(e)
@@ -194,7 +195,7 @@ def query(**kwargs: Any) -> None:
     o = QueryOptions.from_click(kwargs)
     clock = [time.perf_counter()]
     try:
-        prog = load_program(o.file, o.includes, o.limits.max_input_bytes)
+        prog = load_program(o.file, o.includes, o.limits)
         clock.append(time.perf_counter())
         r = Reasoner(prog, o.criterion, o.limits.budget, grounding=o.grounding)
         clock.append(time.perf_counter())
@@ -394,7 +395,7 @@ def args(file, literal, includes, criterion, as_json, fmt, derivation, defeaters
     """
     fmt = fmt or ("json" if as_json else "text")
     try:
-        prog = load_program(file, includes, limits.max_input_bytes)
+        prog = load_program(file, includes, limits)
         r = Reasoner(prog, criterion, limits.budget)
         lits = [r.parse(literal)]
         variables = not lits[0].is_ground

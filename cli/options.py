@@ -37,6 +37,8 @@ _OPTIONS: list[tuple[str, str, Any, str]] = [
      "Candidate rule sets examined while building arguments."),
     ("--max-activation-sets", "max_activation_sets", click.IntRange(min=1),
      "Activation sets built per specificity comparison."),
+    ("--max-instances", "max_instances", click.IntRange(min=1),
+     "Ground instances of one query with variables (choose(X) has one per constant)."),
     ("--max-ground-rules", "max_ground_rules", click.IntRange(min=1),
      "Ground rule instances (counted as the joins find them)."),
     ("--max-memory", "max_memory_mb", click.FloatRange(min=0, min_open=True),

@@ -44,6 +44,7 @@ class Budget:
     max_ground_rules: int = 2_000_000     # ground rule instances
     seconds: float = 60.0                 # wall-clock seconds per query (and for loading)
     max_memory_mb: float = 2048.0         # MiB the resident memory may grow by during a query (or loading)
+    max_instances: int = 100_000          # ground instances of one query with variables
 
 
 @dataclass(slots=True)

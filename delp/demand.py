@@ -245,6 +245,8 @@ class DemandGrounder:
         self._vars: dict[int, tuple[Var, ...]] = {}
         self._body_terms: dict[int, tuple] = {}  # rule index -> (key, compiled terms) per body literal
         for i, r in enumerate(program.rules):
+            if tick is not None and not i & 4095:
+                tick()  # indexing a large program is loading: under its budgets
             if r.kind is RuleKind.FACT and r.head.is_ground:
                 k = _key(r.head)
                 entry = (r.head.values(), i)

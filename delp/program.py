@@ -7,11 +7,12 @@ of rules; ``str(program)`` prints it in canonical syntax and parses back to an e
 from __future__ import annotations
 
 import os
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterable, Sequence
+from typing import Callable, Iterable, Iterator, Sequence
 
-from .budget import no_cyclic_gc
+from .budget import Budget, Meter, no_cyclic_gc
 from .errors import DelpError, ProgramError
 from .source import DEFAULT_MAX_INPUT_BYTES, InputCap, check_text, read_file, read_stdin
 from .syntax import Include, parse_statements
@@ -37,41 +38,46 @@ class Program:
         base_dir: str | os.PathLike | None = None,
         max_input_bytes: int = DEFAULT_MAX_INPUT_BYTES,
         includes: bool = True,
+        budget: Budget | None = None,
     ) -> "Program":
         """Parse a program; ``#include`` paths are resolved against ``base_dir`` (default: cwd).
 
         ``max_input_bytes`` caps the text and every file it includes, together (`delp.source`);
-        ``includes=False`` refuses ``#include`` (no file access: a text from a request)."""
+        ``includes=False`` refuses ``#include`` (no file access: a text from a request); ``budget``: its
+        time and memory limits bound the parsing too."""
         rules: list[Rule] = []
         prios: list[Priority] = []
         base = Path(base_dir) if base_dir is not None else Path.cwd()
         cap = InputCap(max_input_bytes)
         check_text(text, cap, source)
-        with no_cyclic_gc():
-            _expand(text, source, base, rules, prios, (), cap if includes else None)
+        with no_cyclic_gc(), _parsing(budget) as tick:
+            _expand(text, source, base, rules, prios, (), cap if includes else None, tick)
             return cls(tuple(rules), tuple(prios))
 
     @classmethod
-    def from_file(cls, path: str | os.PathLike, max_input_bytes: int = DEFAULT_MAX_INPUT_BYTES) -> "Program":
-        return cls.from_files([path], max_input_bytes)
+    def from_file(cls, path: str | os.PathLike, max_input_bytes: int = DEFAULT_MAX_INPUT_BYTES,
+                  budget: Budget | None = None) -> "Program":
+        return cls.from_files([path], max_input_bytes, budget)
 
     @classmethod
     def from_files(
-        cls, paths: Iterable[str | os.PathLike], max_input_bytes: int = DEFAULT_MAX_INPUT_BYTES
+        cls, paths: Iterable[str | os.PathLike], max_input_bytes: int = DEFAULT_MAX_INPUT_BYTES,
+        budget: Budget | None = None,
     ) -> "Program":
         """Read and combine several files in order (``-`` reads standard input).  Only regular files and
-        standard input are read, ``max_input_bytes`` in all (`delp.source`)."""
+        standard input are read, ``max_input_bytes`` in all (`delp.source`); ``budget``: its time and
+        memory limits bound the reading and parsing too."""
         rules: list[Rule] = []
         prios: list[Priority] = []
         cap = InputCap(max_input_bytes)
-        with no_cyclic_gc():
+        with no_cyclic_gc(), _parsing(budget) as tick:
             for p in paths:
                 if str(p) == "-":
-                    _expand(read_stdin(cap), "<stdin>", Path.cwd(), rules, prios, (), cap)
+                    _expand(read_stdin(cap), "<stdin>", Path.cwd(), rules, prios, (), cap, tick)
                     continue
                 path = Path(p)
                 text = read_file(path, cap, None, str(p))
-                _expand(text, str(p), path.parent, rules, prios, (path.resolve(),), cap)
+                _expand(text, str(p), path.parent, rules, prios, (path.resolve(),), cap, tick)
             return cls(tuple(rules), tuple(prios))
 
     def __add__(self, other: "Program") -> "Program":
@@ -109,10 +115,25 @@ class Program:
 MAX_INCLUDE_DEPTH = 64  # files open in one chain of #include
 
 
-def _expand(text: str, source: str, base: Path, rules: list, prios: list, stack: tuple, cap: InputCap | None) -> None:
+@contextmanager
+def _parsing(budget: Budget | None) -> Iterator[Callable[[], None] | None]:
+    """The budget check of a parse (its clock and memory baseline start now), or None without a budget."""
+    if budget is None:
+        yield None
+        return
+    meter = Meter(budget)
+    meter.start_query()
+    try:
+        yield meter.tick_time
+    finally:
+        meter.stop_query()
+
+
+def _expand(text: str, source: str, base: Path, rules: list, prios: list, stack: tuple, cap: InputCap | None,
+            tick: Callable[[], None] | None = None) -> None:
     """Parse ``text`` and expand its includes, depth first (``cap``: the bytes still allowed; None: no
     ``#include`` allowed)."""
-    for st in parse_statements(text, source):
+    for st in parse_statements(text, source, tick):
         if isinstance(st, Include):
             if cap is None:
                 raise ProgramError(
@@ -134,7 +155,7 @@ def _expand(text: str, source: str, base: Path, rules: list, prios: list, stack:
             else:  # relative to the including file, as the user named it
                 shown = os.path.normpath(os.path.join(os.path.dirname(source), st.path))
             sub = read_file(target, cap, st.position, shown)
-            _expand(sub, shown, target.parent, rules, prios, stack + (resolved,), cap)
+            _expand(sub, shown, target.parent, rules, prios, stack + (resolved,), cap, tick)
         elif isinstance(st, Priority):
             prios.append(st)
         else:

@@ -24,7 +24,7 @@ from .context import Context, ContextReport
 from .context import apply as apply_context
 from .criteria import CRITERIA, Criterion, GeneralizedSpecificity, RulePriority, transitive_priorities
 from .dialectic import Dialectic, Mark, Node
-from .errors import BudgetExceeded, ContradictoryStrictPart, QueryError
+from .errors import BudgetExceeded, ContradictoryStrictPart, Interrupted, QueryError
 from .demand import DemandGrounder
 from .grounding import GroundProgram, GroundRule, ground
 from .program import Program
@@ -107,16 +107,17 @@ class Reasoner:
                 # ground program (delp.consistency), which is built only to explain a contradiction
                 pi, clash = consequences(program, self.budget.max_ground_rules, tick=tick)
                 if clash:
-                    raise ContradictoryStrictPart(lambda: self._pi_contradiction(program))
+                    budget = self.budget
+                    raise ContradictoryStrictPart(lambda: _pi_contradiction(program, budget))
                 self._pi = pi
+            self.ground_seconds = 0.0  # time spent in demand-driven grounding (statistics)
+            self.resets = 0  # times a cut-short demand made the engine start afresh (statistics)
+            self.symmetric_answers = 0  # `status` calls answered through a symmetry (statistics)
+            self.twin_roots = 0  # roots of plain queries marked defeated through a symmetry (statistics)
+            self.orbit_skips = 0  # defeaters of plain queries settled as images of earlier ones (statistics)
+            self._start_engine()  # (indexing the facts is loading too: under its budgets)
         finally:
             self.meter.stop_query()
-        self.ground_seconds = 0.0  # time spent in demand-driven grounding (statistics)
-        self.resets = 0  # times a cut-short demand made the engine start afresh (statistics)
-        self.symmetric_answers = 0  # `status` calls answered through a symmetry (statistics)
-        self.twin_roots = 0  # roots of plain queries marked defeated through a symmetry (statistics)
-        self.orbit_skips = 0  # defeaters of plain queries settled as images of earlier ones (statistics)
-        self._start_engine()
 
     def _start_engine(self) -> None:
         """The query side of the engine, empty: arguments, conflicts, the criterion, the dialectic and
@@ -374,8 +375,11 @@ class Reasoner:
         if not vars_:
             return [lit]
         n = len(self.universe) ** len(vars_)
-        if n > 100_000:
-            raise BudgetExceeded("ground instances of one query", 100_000, "bind some variables of the query")
+        limit = self.budget.max_instances
+        if n > limit:
+            raise BudgetExceeded(
+                "ground instances of one query", limit, "bind some variables of the query, or raise --max-instances"
+            )
         out = []
         for combo in product(self.universe, repeat=len(vars_)):
             out.append(lit.substitute(dict(zip(vars_, combo))))
@@ -479,39 +483,9 @@ class Reasoner:
         if clash is not None:
             raise ContradictoryStrictPart(self._explain_contradiction(closure, *clash))
 
-    def _pi_contradiction(self, program: Program) -> str:
-        """The explanation of a contradiction `delp.consistency` found, from the ground strict part."""
-        closure = Closure(ground(program, self.budget.max_ground_rules, strict_only=True))
-        clash = closure.contradiction()
-        if clash is None:  # pragma: no cover - the two computations of Π's consequences disagree
-            raise AssertionError("delp.consistency found a contradiction that the ground strict part lacks")
-        return self._explain_contradiction(closure, *clash)
-
     def _explain_contradiction(self, closure: Closure, a: int, b: int) -> str:
-        gp = closure.gp
-        lines = [
-            f"the strict part Π (facts and strict rules) is contradictory: it derives both {gp.lit(a)} and {gp.lit(b)}"
-        ]
-        for lit in (a, b):
-            lines.append(f"  {gp.lit(lit)}:")
-            for l, r in closure.derivation(lit):
-                if r is None:
-                    src = self._fact_position(gp.lit(l))
-                    lines.append(f"    {gp.lit(l)}  (fact{', ' + src if src else ''})")
-                else:
-                    where = f", {r.display.position}" if r.display.position else ""
-                    lines.append(f"    {r.display.text()}  (strict rule{where})")
-        lines.append("hint: Π must be non-contradictory; make one of these rules defeasible (-<) or remove a fact")
-        return "\n".join(lines)
+        return _explain_contradiction(self.program, closure, a, b)
 
-    def _fact_position(self, lit: Literal) -> str:
-        for r in self.program.rules:
-            if r.kind is RuleKind.FACT and r.head == lit and r.position:
-                return str(r.position)
-        for r in self.program.rules:
-            if r.kind is RuleKind.FACT and r.head.signature == lit.signature and r.position:
-                return str(r.position)
-        return ""
 
     # --- statistics -----------------------------------------------------------------------------
     def stats(self) -> dict[str, int]:
@@ -618,3 +592,55 @@ def _derivation(gp: GroundProgram, closure: Closure, a: Arg) -> list[Step]:
             if b not in emitted:
                 stack.append((b, False))
     return steps
+
+
+def _pi_contradiction(program: Program, budget: Budget) -> str:
+    """The explanation of a contradiction `delp.consistency` found, from the ground strict part — worked
+    out when the error is first shown, under the same budgets (a fresh clock and memory baseline).  If the
+    explanation itself is over a budget, the error says so instead of raising from ``str()``."""
+    meter = Meter(budget)
+    meter.start_query()
+    try:
+        closure = Closure(ground(program, budget.max_ground_rules, strict_only=True, tick=meter.tick_time))
+    except (BudgetExceeded, Interrupted) as e:
+        first = str(e).splitlines()[0]
+        return (
+            "the strict part Π (facts and strict rules) is contradictory: it derives a literal and its complement\n"
+            f"  (the derivations are not shown: explaining them went over a budget — {first})\n"
+            "hint: Π must be non-contradictory; look for a strict rule (<-) whose head contradicts a fact or "
+            "another strict rule, or check the program with a larger --max-ground-rules"
+        )
+    finally:
+        meter.stop_query()
+    clash = closure.contradiction()
+    if clash is None:  # pragma: no cover - the two computations of Π's consequences disagree
+        raise AssertionError("delp.consistency found a contradiction that the ground strict part lacks")
+    return _explain_contradiction(program, closure, *clash)
+
+
+def _explain_contradiction(program: Program, closure: Closure, a: int, b: int) -> str:
+    gp = closure.gp
+    lines = [
+        f"the strict part Π (facts and strict rules) is contradictory: it derives both {gp.lit(a)} and {gp.lit(b)}"
+    ]
+    for lit in (a, b):
+        lines.append(f"  {gp.lit(lit)}:")
+        for l, r in closure.derivation(lit):
+            if r is None:
+                src = _fact_position(program, gp.lit(l))
+                lines.append(f"    {gp.lit(l)}  (fact{', ' + src if src else ''})")
+            else:
+                where = f", {r.display.position}" if r.display.position else ""
+                lines.append(f"    {r.display.text()}  (strict rule{where})")
+    lines.append("hint: Π must be non-contradictory; make one of these rules defeasible (-<) or remove a fact")
+    return "\n".join(lines)
+
+
+def _fact_position(program: Program, lit: Literal) -> str:
+    for r in program.rules:
+        if r.kind is RuleKind.FACT and r.head == lit and r.position:
+            return str(r.position)
+    for r in program.rules:
+        if r.kind is RuleKind.FACT and r.head.signature == lit.signature and r.position:
+            return str(r.position)
+    return ""

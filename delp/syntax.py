@@ -11,12 +11,12 @@ import functools
 import threading
 from dataclasses import dataclass
 from importlib import resources
-from typing import Union
+from typing import Callable, Union
 
 from lark import Lark, Token, Transformer
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
 
-from .errors import DelpSyntaxError, ProgramError
+from .errors import DelpError, DelpSyntaxError, ProgramError
 from .terms import ANONYMOUS, Builtin, BuiltinOp, Const, Literal, Position, Priority, Rule, RuleKind, Var
 
 _CMP = {
@@ -93,6 +93,8 @@ class _Build(Transformer):
         super().__init__()
         self.source = source
         self.anonymous = 0  # `_` met so far in the current statement
+        self.tick: Callable[[], None] | None = None  # called every 256 clauses (budgets; `parse_statements`)
+        self.clauses = 0
 
     def _pos(self, tok_or_meta) -> Position:
         return Position(self.source, tok_or_meta.line, tok_or_meta.column)
@@ -163,6 +165,9 @@ class _Build(Transformer):
         if kind is RuleKind.STRICT and not body_items and body == ():
             kind = RuleKind.FACT  # `a <- true.` is a fact
         self.anonymous = 0  # the next statement numbers its own `_` from 1
+        self.clauses += 1
+        if self.tick is not None and not self.clauses & 255:
+            self.tick()
         return Rule(head.value, body_items, kind, label.value if label else None, position)
 
     def fact(self, items):
@@ -245,9 +250,10 @@ def _body_item(item: _Located):
     return v
 
 
-def parse_statements(text: str, source: str = "<string>") -> list[Statement]:
-    """Parse a whole program text into statements (rules, priorities, includes)."""
-    return _run(text, source, "start")
+def parse_statements(text: str, source: str = "<string>", tick: Callable[[], None] | None = None) -> list[Statement]:
+    """Parse a whole program text into statements (rules, priorities, includes).  ``tick`` is called as
+    the clauses are built (the time and memory budgets of `delp.program.Program.from_files`)."""
+    return _run(text, source, "start", tick)
 
 
 def parse_query(text: str, source: str = "<query>") -> tuple[Literal, Position]:
@@ -261,19 +267,23 @@ def parse_query(text: str, source: str = "<query>") -> tuple[Literal, Position]:
     return lit, located.position
 
 
-def _run(text: str, source: str, start: str):
+def _run(text: str, source: str, start: str, tick: Callable[[], None] | None = None):
     lark, build = _parser()
     with _LOCK:
         build.source = source
         build.anonymous = 0
+        build.tick = tick
+        build.clauses = 0
         try:
             return lark.parse(text, start=start)
         except UnexpectedInput as e:
             raise _syntax_error(e, text, source, start) from None
-        except VisitError as e:  # an error raised by the transformer
-            if isinstance(e.orig_exc, ProgramError):
+        except VisitError as e:  # an error raised by the transformer (a program error, a budget)
+            if isinstance(e.orig_exc, DelpError):
                 raise e.orig_exc from None
             raise
+        finally:
+            build.tick = None
 
 
 _KINDS = {"NAME": "name", "VAR": "variable", "INT": "integer", "STRING": "string", "AT_LABEL": "label"}
