@@ -142,7 +142,9 @@ class Reasoner:
         self.dialectic = Dialectic(self.args, self.conflicts, self.criterion, self.closure, self.meter)
         self._public: dict[int, Argument] = {}
         self._statuses: dict[Literal, Status] = {}  # every status known: searched, or read off by symmetry
-        self._searched: dict[tuple, list[Literal]] = {}  # (predicate, arity, negated) -> queries searched
+        # queries searched, by `_shape`: the only ones a symmetry can map onto a query of that shape
+        self._searched: dict[tuple, list[Literal]] = {}
+        self._searched_count = 0
         self._symmetry: Symmetry | None = None
         self._twin_memo: dict = {}  # per argument: its shape and constants (`Twins`), shared by queries
         self._plain: dict[tuple[Literal, bool], Answer] = {}  # answers of plain queries (no trees), memoized
@@ -269,7 +271,7 @@ class Reasoner:
         if comp is not None:
             return self._flip(comp)
         for target, flip in ((lit, False), (lit.complement(), True)):
-            src = self.symmetry.source(self._searched.get((target.predicate, target.arity, target.negated), ()), target)
+            src = self.symmetry.source(_candidates(self._searched.get(_shape(target), ())), target)
             if src is not None:
                 self.symmetric_answers += 1
                 got = self._statuses[lit] = self._flip(self._statuses[src]) if flip else self._statuses[src]
@@ -362,7 +364,8 @@ class Reasoner:
         `status`."""
         if lit not in self._statuses:
             self._statuses[lit] = status
-            self._searched.setdefault((lit.predicate, lit.arity, lit.negated), []).append(lit)
+            self._searched.setdefault(_shape(lit), []).append(lit)
+            self._searched_count += 1
 
     def instances(self, query: str | Literal) -> list[Literal]:
         """The ground instances of a query over the program's constants, in the documented order.
@@ -508,11 +511,33 @@ class Reasoner:
             "candidate_sets": self.meter.candidates,
             "comparisons": self.meter.comparisons,
             "tree_nodes": self.meter.tree_nodes_total,
-            "queries_searched": sum(len(v) for v in self._searched.values()),
+            "queries_searched": self._searched_count,
             "statuses_by_symmetry": self.symmetric_answers,
             "twin_roots": self.twin_roots,
             "orbit_skips": self.orbit_skips,
         }
+
+
+SYMMETRY_SOURCES = 32  # earlier queries of a shape tried as a symmetry's source: the first and the last so many
+
+
+def _shape(lit: Literal) -> tuple:
+    """What a symmetry σ with σ(source) = lit preserves: the predicate, sign and arity, the integers (σ
+    moves symbols only) and which positions hold equal constants (σ is a bijection).  Queries of different
+    shapes are never images of each other, so `Reasoner.status` looks only among those of its shape."""
+    first: dict = {}
+    pattern = tuple(v if type(v) is int else first.setdefault(v, len(first)) for v in lit.values())
+    return (lit.predicate, lit.negated, pattern)
+
+
+def _candidates(searched: list[Literal]) -> list[Literal]:
+    """The earlier queries of one shape that `Reasoner.status` tries as a symmetry's source: all of them
+    up to 2 x `SYMMETRY_SOURCES`, else the first and the last `SYMMETRY_SOURCES` (the first searched are
+    the representatives of the classes of alike constants met first, the last those met most recently), so
+    that a batch of n queries costs O(n), not O(n^2).  Trying fewer can only make a status be searched
+    instead of read off: never a different status."""
+    n = SYMMETRY_SOURCES
+    return searched if len(searched) <= 2 * n else searched[:n] + searched[-n:]
 
 
 def load(paths: Iterable[str], criterion: str = "specificity", budget: Budget | None = None) -> Reasoner:

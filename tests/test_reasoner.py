@@ -159,3 +159,24 @@ def test_arguments_from_before_a_reset_are_refused():
         r.defeaters(old)
     (new,) = r.arguments("s(k3)")
     assert r.defeaters(new) == ()
+
+
+def test_status_tries_a_bounded_number_of_symmetry_sources(monkeypatch):
+    # 300 queries of one shape, none the image of another (each constant has a fact of its own): each
+    # status looks among the earlier queries of its shape only, and at most 2 x SYMMETRY_SOURCES of them,
+    # so a batch is linear, not quadratic
+    from delp import reasoner as reasoner_module
+    from delp.symmetry import Symmetry
+
+    n = 300
+    text = " ".join(f"p(c{i}). w(c{i}, {i})." for i in range(n)) + " r(X) -< p(X). s(X, Y) -< p(X), p(Y)."
+    r = Reasoner(Program.from_text(text))
+    tried = []
+    original = Symmetry.mapping
+    monkeypatch.setattr(Symmetry, "mapping", lambda self, a, b: tried.append(1) or original(self, a, b))
+    statuses = [r.status(f"r(c{i})") for i in range(n)]
+    assert statuses == [Status.YES] * n  # p(ci) gives each an undefeated argument
+    assert len(tried) <= n * 2 * reasoner_module.SYMMETRY_SOURCES
+    # a query of another shape (two equal arguments) is never compared with these
+    before = len(tried)
+    assert r.status("s(c1, c1)") is Status.YES and len(tried) == before
