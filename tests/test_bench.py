@@ -3,6 +3,8 @@
 import sys
 from pathlib import Path
 
+import pytest
+
 BENCH = Path(__file__).resolve().parent.parent / "bench"
 sys.path.insert(0, str(BENCH))
 
@@ -43,3 +45,19 @@ box(box4). big(box4).
     assert (kept, classes) == (["box1", "box2", "box4"], 2)
     assert "@52 choose(X) -< diff(X, Y), pref(X, Y)." in small and "self(khep1)." in small
     assert "box3" not in small and "big(box4)." in small
+
+
+def test_lubm_answers_equal_clingos_model():
+    # bench/lubm.py's yardstick: every literal of the query predicates that delp answers YES is an atom
+    # of clingo's (unique) model of the same definite program, and conversely — on one small department
+    # (the benchmark checks the same at every size it measures)
+    pytest.importorskip("clingo")
+    import lubm
+
+    d = lubm.run_delp(1, seed=3, departments=1)
+    c = lubm.run_clingo(1, seed=3, departments=1)
+    assert d["yes"] == c["yes"] and len(d["yes"]) == d["answers"] > 500
+    # the ontology's rules did their work: a full professor is a professor, a faculty member, an employee
+    # and a person; the head of the department is its chair
+    assert {"professor(fu0_d0_u0)", "faculty(fu0_d0_u0)", "employee(fu0_d0_u0)", "person(fu0_d0_u0)",
+            "chair(fu0_d0_u0)"} <= set(d["yes"])
