@@ -176,6 +176,8 @@ def _join(
     ck = (plan.index, pos, tuple([v is not None for v in seed]))
     got = cache.get(ck)
     if got is None:
+        if tick is not None:
+            tick()  # a plan per body position: a long body costs its square (the budgets bound it)
         got = cache[ck] = _steps(plan, pos, ck[2])
     (ready0, steps), free, last = got
     if ready0 and not _builtins_hold(ready0, seed):

@@ -135,6 +135,8 @@ def _expand(text: str, source: str, base: Path, rules: list, prios: list, stack:
     ``#include`` allowed)."""
     for st in parse_statements(text, source, tick):
         if isinstance(st, Include):
+            if tick is not None:
+                tick()  # a diamond of includes reads the same files again and again: each read is work
             if cap is None:
                 raise ProgramError(
                     "#include is not allowed here", st.position, hint="a text from a request may not read files"

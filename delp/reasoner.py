@@ -271,7 +271,7 @@ class Reasoner:
         if comp is not None:
             return self._flip(comp)
         for target, flip in ((lit, False), (lit.complement(), True)):
-            src = self.symmetry.source(_candidates(self._searched.get(_shape(target), ())), target)
+            src = self.symmetry.source(_candidates(self._searched.get(_shape(target), [])), target)
             if src is not None:
                 self.symmetric_answers += 1
                 got = self._statuses[lit] = self._flip(self._statuses[src]) if flip else self._statuses[src]
