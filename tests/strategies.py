@@ -129,3 +129,120 @@ def alike_programs(draw, max_constants=5):
     lines.append("c -< t.")  # c is always in the language
     queries = ["c"] + [f"p({k})" for k in ks] + [f"q({a}, {b})" for a in ks for b in ks]
     return " ".join(dict.fromkeys(lines)), draw(st.permutations(queries))
+
+
+# --- hostile inputs (tests/test_hostile.py, bench/fuzz.py) --------------------------------------------
+# Plain builders, each a function of a few sizes, so that the hypothesis strategies below and the seeded
+# campaign of bench/fuzz.py (random.Random, no hypothesis) build the same classes of input.
+
+HOSTILE_TOKENS = ["p", "q(a)", "r(X, Y)", "~", "∼", "¬", "(", ")", ",", ".", "-<", "<-", "←", "–≺", ":-", "true",
+                  "X", "_", "@r1", "(36)", ">", "<", "=<", "!=", "=", "diff", "\"s\"", "\"", "42", "-1", "1e99",
+                  "%c\n", "/*", "*/", "#include", "#include \"\"", "\n", " ", "\t", "\x00", "\ufeff", "\\"]
+
+# characters that look like DeLP syntax (or like nothing at all) but are other code points
+LOOKALIKES = {
+    "~": ["∼", "¬", "˜", "～", "⁓"],
+    "-": ["–", "—", "−", "‐", "－"],
+    "<": ["≺", "‹", "＜", "〈"],
+    ".": ["。", "．", "․", "·"],
+    ",": ["，", "‚", "、"],
+    "(": ["（", "❨"],
+    ")": ["）", "❩"],
+    " ": ["\u200b", "\u200c", "\u200d", "\u2060", "\ufeff", "\u00a0", "\u3000", "\u202e", "\u200f", "\u2028"],
+    "a": ["а", "ａ", "ɑ"],  # Cyrillic a, fullwidth a, Latin alpha
+    "o": ["о", "ｏ", "ο"],
+    "p": ["р", "ｐ"],
+    "e": ["е", "ｅ"],
+}
+INVISIBLE = ["\u200b", "\u200e", "\u200f", "\u202a", "\u202b", "\u202c", "\u202d", "\u202e", "\u2066", "\u2069", "\ufeff"]
+
+# bytes that start no valid UTF-8 sequence where they are put (after a complete character): a lone
+# continuation byte, overlong leads, leads beyond U+10FFFF, a surrogate, a sequence cut short
+BAD_UTF8 = [b"\x80", b"\xbf", b"\xc0", b"\xc1", b"\xf5", b"\xfe", b"\xff", b"\xed\xa0\x80", b"\xe2\x82", b"\xf0\x9f\x98"]
+
+
+def long_body(n: int, defeasible: bool = True) -> tuple[str, list[str]]:
+    """One rule with a body of ``n`` literals, each a fact."""
+    arrow = "-<" if defeasible else "<-"
+    body = ", ".join(f"a{i}" for i in range(n))
+    return f"p {arrow} {body}.\n" + " ".join(f"a{i}." for i in range(n)), ["p", "~p"]
+
+
+def long_chain(n: int, defeasible: bool = True) -> tuple[str, list[str]]:
+    """a0 and the rules a_{i+1} <- a_i (or -<), n of them: the query a_n needs all."""
+    arrow = "-<" if defeasible else "<-"
+    return "a0.\n" + "\n".join(f"a{i + 1} {arrow} a{i}." for i in range(n)), [f"a{n}", "a0"]
+
+
+def many_head_variables(n: int) -> tuple[str, list[str]]:
+    """A head of ``n`` variables, each bound by its own body literal over one constant."""
+    head = ", ".join(f"X{i}" for i in range(n))
+    body = ", ".join(f"c(X{i})" for i in range(n))
+    args = ", ".join("k" for _ in range(n))
+    return f"c(k).\nh({head}) -< {body}.", [f"h({args})"]
+
+
+def huge_arity(n: int) -> tuple[str, list[str]]:
+    """A fact of ``n`` arguments and a rule over it."""
+    args = ", ".join(f"k{i % 7}" for i in range(n))
+    return f"f({args}).\ng -< f({args}).", [f"f({args})", "g"]
+
+
+def long_names(n: int) -> tuple[str, list[str]]:
+    """A predicate, a constant and a variable of ``n`` characters each."""
+    p, c, v = "p" + "x" * n, "k" + "y" * n, "X" + "z" * n
+    return f"{p}({c}).\nq({v}) -< {p}({v}).", [f"{p}({c})", f"q({c})"]
+
+
+def contradictory(n: int) -> tuple[str, list[str]]:
+    """A strict chain a0 <- ... <- a_n over the fact a0, with the fact ~a_n: Π derives a_n and ~a_n."""
+    return "a0.\n" + "\n".join(f"a{i + 1} <- a{i}." for i in range(n)) + f"\n~a{n}.", [f"a{n}"]
+
+
+def constants(n: int) -> str:
+    return " ".join(f"c(k{i})." for i in range(n))
+
+
+def exploding_join(width: int, n: int, query_bound: bool) -> tuple[str, list[str]]:
+    """r(X1..X_width) -< c(X1), ..., c(X_width) over n constants: n**width ground instances.  The query
+    p -< r(...) reaches all of them (``query_bound``: also a query with every variable bound)."""
+    xs = ", ".join(f"X{i}" for i in range(1, width + 1))
+    body = ", ".join(f"c(X{i})" for i in range(1, width + 1))
+    text = f"{constants(n)}\nr({xs}) -< {body}.\np -< r({xs})."
+    queries = ["p"]
+    if query_bound:
+        queries.insert(0, "r(" + ", ".join(f"k{i % n}" for i in range(width)) + ")")
+    return text, queries
+
+
+def doubling(k: int) -> tuple[str, list[str]]:
+    """q0, and for i = 1..k: q_i -< q_{i-1}; q_i -< r_{i-1}; r_{i-1} -< q_{i-1}: 2**k arguments for q_k."""
+    rules = [f"q{i} -< q{i - 1}. q{i} -< r{i - 1}. r{i - 1} -< q{i - 1}." for i in range(1, k + 1)]
+    return "q0.\n" + "\n".join(rules), [f"q{k}"]
+
+
+@st.composite
+def bad_utf8(draw):
+    """(data, line, column): UTF-8 text with one bad byte sequence put in it, and where it is (1-based:
+    the line, and the column counted in characters, as an editor shows them)."""
+    alphabet = st.characters(blacklist_categories=("Cs",), blacklist_characters="\r\x0b\x0c\x1c\x1d\x1e\x85\u2028\u2029\ufeff")
+    before = draw(st.text(alphabet, max_size=60))
+    after = draw(st.text(alphabet, max_size=20))
+    bad = draw(st.sampled_from(BAD_UTF8))
+    if bad in (b"\xe2\x82", b"\xf0\x9f\x98"):  # a sequence cut short: what follows must not complete it
+        after = "." + after
+    lines = before.split("\n")
+    return before.encode() + bad + after.encode(), len(lines), len(lines[-1]) + 1
+
+
+@st.composite
+def lookalike_text(draw, base: str):
+    """``base`` with some characters replaced by look-alikes and invisible characters put in."""
+    chars = list(base)
+    for _ in range(draw(st.integers(1, 8))):
+        i = draw(st.integers(0, max(len(chars) - 1, 0)))
+        if chars and chars[i] in LOOKALIKES and draw(st.booleans()):
+            chars[i] = draw(st.sampled_from(LOOKALIKES[chars[i]]))
+        else:
+            chars.insert(i, draw(st.sampled_from(INVISIBLE)))
+    return "".join(chars)
