@@ -192,7 +192,9 @@ def g_exploding(rng: random.Random, tmp: Path) -> Case:
         if n ** w <= 20_000:
             w = 5
         text, qs = exploding_join(w, n, query_bound=False)
-        if rng.random() < 0.2:  # a query with every variable free: n**w instances to ask
+        if rng.random() < 0.2:  # a query with every variable free: n**w > 100,000 instances to ask
+            w = max(w, 4)
+            text, _ = exploding_join(w, n, query_bound=False)
             qs = ["r(" + ", ".join(f"X{i}" for i in range(1, w + 1)) + ")"]
             return Case(text, qs, expect_budget="ground", expect_code=3, note=f"query of {n}**{w} instances")
         return Case(text, qs, expect_budget="ground rule instances", expect_code=3, note=f"join width {w} over {n}")
