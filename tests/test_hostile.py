@@ -225,9 +225,10 @@ def test_a_lookalike_in_a_clause_is_an_error_or_another_name(char):
 # --- size --------------------------------------------------------------------------------------------
 
 
-# A strict body of n literals costs O(n**2) in the consistency check of loading (delp/consistency.py
-# plans a join per body position, outside any budget check: 2.8 s at n = 1,000, 37 s at 5,000 on the
-# test machine, under seconds=5); kept at 500 here, reported as a bug (docs/hostile.md).
+# A strict body of n literals costs O(n**2) time and memory in the consistency check of loading in demand
+# mode (delp/consistency.py plans a join per body position, outside any budget check: 4 s and 120 MiB at
+# n = 1,000, 37 s at 5,000 on the test machine, under seconds=5); kept at 500 here (grounded in full), and
+# tested by test_consistency_check_of_a_long_strict_body_within_the_memory_budget (xfail).
 @pytest.mark.parametrize("build, n, defeasible", [
     (long_body, 5_000, True), (long_body, 500, False), (long_chain, 5_000, True), (long_chain, 5_000, False),
     (many_head_variables, 2_000, True), (huge_arity, 5_000, True), (long_names, 100_000, True)])
@@ -359,6 +360,25 @@ except BudgetExceeded as e:
 report(base, what=what)
 """)
     assert got["grown_mb"] < 1 + 16, got
+
+
+@needs_proc
+@pytest.mark.xfail(strict=True, reason="engine bug: delp.consistency.consequences plans the join of a strict rule "
+                   "once per body position (_steps, O(n) each, cached: O(n**2) time and memory) without reading "
+                   "the budgets: a strict body of 1,000 facts grows the process by ~120 MiB under max_memory_mb=32")
+def test_consistency_check_of_a_long_strict_body_within_the_memory_budget():
+    got = measured("""
+body = ", ".join(f"a{i}" for i in range(1_000))
+prog = Program.from_text(f"p <- {body}. " + " ".join(f"a{i}." for i in range(1_000)))  # 1,001 rules: demand mode
+base = start()
+try:
+    Reasoner(prog, budget=Budget(max_memory_mb=32))
+    what = ""
+except BudgetExceeded as e:
+    what = e.what
+report(base, what=what)
+""")
+    assert got["grown_mb"] < 32 + 32, got
 
 
 # --- exploding programs ------------------------------------------------------------------------------
