@@ -346,11 +346,11 @@ except ContradictoryStrictPart as e:
 
 @needs_proc
 @pytest.mark.xfail(strict=True, reason="engine bug: Reasoner._start_engine runs after meter.stop_query, and the "
-                   "planning and fact indexing of loading read no budget: loading 30,000 facts grows the "
-                   "process by ~33 MiB under max_memory_mb=1 without BudgetExceeded")
+                   "planning and fact indexing of loading read no budget: loading 15,000 facts grows the "
+                   "process by ~16 MiB under max_memory_mb=1 without BudgetExceeded")
 def test_loading_many_facts_within_the_memory_budget():
     got = measured("""
-prog = Program.from_text("".join(f"f(k{i}, k{i + 1}).\\n" for i in range(30_000)))
+prog = Program.from_text("".join(f"f(k{i}, k{i + 1}).\\n" for i in range(15_000)))
 base = start()
 try:
     Reasoner(prog, budget=Budget(max_memory_mb=1))
@@ -359,26 +359,26 @@ except BudgetExceeded as e:
     what = e.what
 report(base, what=what)
 """)
-    assert got["grown_mb"] < 1 + 16, got
+    assert got["grown_mb"] < 1 + 8, got
 
 
 @needs_proc
 @pytest.mark.xfail(strict=True, reason="engine bug: delp.consistency.consequences plans the join of a strict rule "
                    "once per body position (_steps, O(n) each, cached: O(n**2) time and memory) without reading "
-                   "the budgets: a strict body of 1,000 facts grows the process by ~120 MiB under max_memory_mb=32")
+                   "the budgets: a strict body of 600 facts grows the process by ~42 MiB under max_memory_mb=8")
 def test_consistency_check_of_a_long_strict_body_within_the_memory_budget():
     got = measured("""
-body = ", ".join(f"a{i}" for i in range(1_000))
-prog = Program.from_text(f"p <- {body}. " + " ".join(f"a{i}." for i in range(1_000)))  # 1,001 rules: demand mode
+body = ", ".join(f"a{i}" for i in range(600))
+prog = Program.from_text(f"p <- {body}. " + " ".join(f"a{i}." for i in range(600)))
 base = start()
 try:
-    Reasoner(prog, budget=Budget(max_memory_mb=32))
+    Reasoner(prog, budget=Budget(max_memory_mb=8), grounding="demand")  # Π checked by delp.consistency
     what = ""
 except BudgetExceeded as e:
     what = e.what
 report(base, what=what)
 """)
-    assert got["grown_mb"] < 32 + 32, got
+    assert got["grown_mb"] < 8 + 16, got
 
 
 # --- exploding programs ------------------------------------------------------------------------------
@@ -521,10 +521,10 @@ def test_bad_bytes_through_the_command_line(tmp_path):
 @needs_proc
 @pytest.mark.xfail(strict=True, reason="engine bug: parsing is under no budget: --max-memory and --max-seconds "
                    "start at the Reasoner, so a large (legal, under the input cap) program file is parsed "
-                   "without bound (0.5 MiB of facts: the process grows by ~60 MiB under --max-memory 4)")
+                   "without bound (0.25 MiB of facts: the process grows by ~27 MiB under --max-memory 4)")
 def test_parsing_a_large_file_within_the_memory_budget(tmp_path):
     path = tmp_path / "facts.delp"
-    path.write_text("".join(f"f(k{i}, k{i + 1}).\n" for i in range(30_000)))  # 0.5 MiB
+    path.write_text("".join(f"f(k{i}, k{i + 1}).\n" for i in range(15_000)))  # 0.25 MiB
     got = measured(f"""
 from delp.cli.main import main
 base = start()
