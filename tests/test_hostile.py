@@ -228,7 +228,7 @@ def test_a_lookalike_in_a_clause_is_an_error_or_another_name(char):
 # A strict body of n literals costs O(n**2) time and memory in the consistency check of loading in demand
 # mode (delp/consistency.py plans a join per body position, outside any budget check: 4 s and 120 MiB at
 # n = 1,000, 37 s at 5,000 on the test machine, under seconds=5); kept at 500 here (grounded in full), and
-# tested by test_consistency_check_of_a_long_strict_body_within_the_memory_budget (xfail).
+# tested by test_consistency_check_of_a_long_strict_body_within_the_memory_budget.
 @pytest.mark.parametrize("build, n, defeasible", [
     (long_body, 5_000, True), (long_body, 500, False), (long_chain, 5_000, True), (long_chain, 5_000, False),
     (many_head_variables, 2_000, True), (huge_arity, 5_000, True), (long_names, 100_000, True)])
@@ -281,9 +281,6 @@ def test_contradictory_strict_parts(n, extra):
     assert "contradictory" in text and f"a{n}" in text and f"~a{n}" in text
 
 
-@pytest.mark.xfail(strict=True, reason="engine bug: in demand mode the explanation of a contradictory Π is "
-                   "built on first str() by Reasoner._pi_contradiction, grounding the whole strict part outside "
-                   "the budgets; str() raises BudgetExceeded")
 def test_contradiction_found_in_demand_mode_explains_itself():
     text = constants(30) + "\np <- c(X1), c(X2), c(X3).\n~p."  # 27,000 strict instances > 20,000
     results = outcome(text, ["p"])
@@ -325,8 +322,6 @@ needs_proc = pytest.mark.skipif(not Path("/proc/self/clear_refs").exists(), reas
 
 
 @needs_proc
-@pytest.mark.xfail(strict=True, reason="engine bug: str(ContradictoryStrictPart) grounds the strict part "
-                   "outside the memory budget (Reasoner._pi_contradiction)")
 def test_contradiction_explanation_within_the_memory_budget():
     got = measured("""
 text = " ".join(f"c(k{i})." for i in range(30)) + " p <- c(X1), c(X2), c(X3), c(X4). ~p."  # 810,000 instances
@@ -345,9 +340,6 @@ except ContradictoryStrictPart as e:
 
 
 @needs_proc
-@pytest.mark.xfail(strict=True, reason="engine bug: Reasoner._start_engine runs after meter.stop_query, and the "
-                   "planning and fact indexing of loading read no budget: loading 15,000 facts grows the "
-                   "process by ~16 MiB under max_memory_mb=1 without BudgetExceeded")
 def test_loading_many_facts_within_the_memory_budget():
     got = measured("""
 prog = Program.from_text("".join(f"f(k{i}, k{i + 1}).\\n" for i in range(15_000)))
@@ -363,9 +355,6 @@ report(base, what=what)
 
 
 @needs_proc
-@pytest.mark.xfail(strict=True, reason="engine bug: delp.consistency.consequences plans the join of a strict rule "
-                   "once per body position (_steps, O(n) each, cached: O(n**2) time and memory) without reading "
-                   "the budgets: a strict body of 600 facts grows the process by ~42 MiB under max_memory_mb=8")
 def test_consistency_check_of_a_long_strict_body_within_the_memory_budget():
     got = measured("""
 body = ", ".join(f"a{i}" for i in range(600))
@@ -404,8 +393,6 @@ def test_strict_blowup_is_stopped_when_loading():
     assert budget_fired(outcome(text, ["r(k1, k2, k3, k4, k5)"])) == ["ground rule instances"]
 
 
-@pytest.mark.xfail(strict=True, reason="engine bug: Reasoner.instances raises a hard-coded budget (100,000 "
-                   "instances of one query) whose hint names no option")
 def test_query_with_many_instances_hints_at_an_option():
     text, _ = exploding_join(5, 30, query_bound=False)
     outcome(text, ["r(X1, X2, X3, X4, X5)"])
@@ -519,9 +506,6 @@ def test_bad_bytes_through_the_command_line(tmp_path):
 
 
 @needs_proc
-@pytest.mark.xfail(strict=True, reason="engine bug: parsing is under no budget: --max-memory and --max-seconds "
-                   "start at the Reasoner, so a large (legal, under the input cap) program file is parsed "
-                   "without bound (0.25 MiB of facts: the process grows by ~27 MiB under --max-memory 4)")
 def test_parsing_a_large_file_within_the_memory_budget(tmp_path):
     path = tmp_path / "facts.delp"
     path.write_text("".join(f"f(k{i}, k{i + 1}).\n" for i in range(15_000)))  # 0.25 MiB
