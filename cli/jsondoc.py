@@ -134,13 +134,63 @@ def dumps(doc: dict) -> str:
 
 
 def results_document(
-    results: Sequence[dict], namer: Namer, *, derivation: bool = False, fact_labels: FactLabels | None = None
+    results: Sequence[dict],
+    namer: Namer,
+    *,
+    derivation: bool = False,
+    fact_labels: FactLabels | None = None,
+    context: dict | None = None,
 ) -> dict:
     """The `delp query --format json` document, as plain data: ``results`` (from `answer_json`, or a query's
-    ``instances``) and the table of every argument named so far."""
+    ``instances``), the ``context`` report when a context was given, and the table of every argument
+    named so far."""
     doc: dict = {"schema": JSON_SCHEMA_VERSION, "results": list(results)}
+    if context is not None:
+        doc["context"] = context
     doc["arguments"] = arguments_table_json(namer, derivation=derivation, fact_labels=fact_labels)
     return doc
+
+
+def summary(answers: Sequence[Answer]) -> dict[str, int]:
+    """How many instances of a query got each answer (the ``summary`` of an instances object)."""
+    out: dict[str, int] = {"YES": 0, "NO": 0, "UNDECIDED": 0, "UNKNOWN": 0}
+    for a in answers:
+        out[a.status.value] += 1
+    return out
+
+
+QueryResults = Sequence[tuple[str, "Literal | None", Sequence[Answer]]]
+
+
+def query_document(
+    results: QueryResults,
+    namer: Namer,
+    explain: bool,
+    *,
+    not_defeaters: NotDefeaters | None = None,
+    derivation: bool = False,
+    fact_labels: FactLabels | None = None,
+    context: dict | None = None,
+) -> dict:
+    """The whole `delp query --format json` document, as plain data, from the answers of each query:
+    ``(text, None, [answer])`` for a ground query, ``(text, literal, answers)`` for a query with variables
+    (its ground instances).  ``context`` (`delp.context.describe`) is added as a top-level ``context``
+    object when given.  `delp query --json` and `delp serve` both build their documents here."""
+    if explain:
+        namer.visit_answers([a for _, _, ans in results for a in ans], rejected=True, not_defeaters=not_defeaters)
+    out: list[dict] = []
+    for _text, lit, answers in results:
+        if lit is None:
+            out.append(answer_json(answers[0], namer, explain, not_defeaters=not_defeaters))
+        else:
+            out.append(
+                {
+                    "query": str(lit),
+                    "instances": [answer_json(a, namer, explain, not_defeaters=not_defeaters) for a in answers],
+                    "summary": summary(answers),
+                }
+            )
+    return results_document(out, namer, derivation=derivation, fact_labels=fact_labels, context=context)
 
 
 def results_json(

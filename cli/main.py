@@ -17,10 +17,11 @@ from typing import Any, Sequence
 import click
 from rich.console import Console
 
-from delp import Answer, DelpError, Literal, Program, Reasoner, no_cyclic_gc
+from delp import DelpError, Program, Reasoner, no_cyclic_gc
 from delp.source import DEFAULT_MAX_INPUT_BYTES
 
 from . import present
+from .answering import answer_queries, context_lines, context_summary, contextual
 from .options import Limits, budget_options, limit_options
 
 CRITERIA = ["specificity", "priorities"]
@@ -177,6 +178,15 @@ def cli() -> None:
     help="After the answers, print to standard error where the time went and what the engine built "
     "(ground rules, arguments, comparisons, tree nodes).",
 )
+@click.option(
+    "--context",
+    "contexts",
+    multiple=True,
+    metavar="'OP CLAUSES'",
+    help="Answer under a context (repeatable, applied in order): '+ f. g.' adds facts, the context "
+    "prevailing; '* f.' adds those the program does not contradict; '- f.' leaves program facts out.  "
+    "See docs/cli.md.",
+)
 @limit_options
 def query(**kwargs: Any) -> None:
     """Answer each QUERY about the program in FILE: YES, NO, UNDECIDED or UNKNOWN.
@@ -190,16 +200,21 @@ def query(**kwargs: Any) -> None:
       delp query programs/paper/example2.delp "choose(box1)" --explain --full --lines
       delp query programs/paper/example1.delp "choose(box1)" --explain --format json > tree.json
       delp query programs/paper/example1.delp "choose(box1)" --format dot | dot -Tsvg > tree.svg
+
+    \b
+    Contextual queries (the program itself never changes):
+      delp query programs/paper/example3_khep1.delp "choose(box1)" --context '- self(khep1).' --context '+ self(khep2).'
     """
     o = QueryOptions.from_click(kwargs)
     clock = [time.perf_counter()]
     try:
         prog = load_program(o.file, o.includes, o.limits.max_input_bytes)
         clock.append(time.perf_counter())
-        r = Reasoner(prog, o.criterion, o.limits.budget, grounding=o.grounding)
+        base = Reasoner(prog, o.criterion, o.limits.budget, grounding=o.grounding)
+        r, report = contextual(base, o.contexts, o.limits.max_input_bytes)
         clock.append(time.perf_counter())
-        parsed = [(q, r.parse(q)) for q in o.queries]
         if o.fmt == "text" and not o.explain:
+            parsed = [(q, r.parse(q)) for q in o.queries]
             # statuses alone: `Reasoner.status` may read them off symmetric queries (docs/api.md)
             with no_cyclic_gc():
                 lines_out = [
@@ -212,24 +227,19 @@ def query(**kwargs: Any) -> None:
             for line in lines_out:
                 console.print(line, markup=False, soft_wrap=True)
             if o.stats:
-                _stats(r, clock)
+                _stats(r, clock, report)
             return
         want_trees = o.explain or o.fmt == "dot"
-        results: list[tuple[str, Literal | None, list[Answer]]] = []
-        for text, lit in parsed:
-            if lit.is_ground:
-                results.append((text, None, [r.query(lit, full=o.full, explain=want_trees)]))
-            else:
-                results.append((text, lit, r.query_instances(lit, full=o.full, explain=want_trees)))
+        results = answer_queries(r, o.queries, full=o.full, trees=want_trees)
         every = [a for _, _, ans in results for a in ans]
         nd = r.non_defeaters_in(every) if o.explain and (o.fmt == "json" or o.why_not) else None
         clock.append(time.perf_counter())
     except DelpError as e:
         fail(e)
         return
-    _show(results, every, nd, prog, o, r.criterion_name)
+    _show(results, every, nd, r.program, o, r.criterion_name, report)
     if o.stats:
-        _stats(r, clock)
+        _stats(r, clock, report)
 
 
 @dataclass(frozen=True, slots=True)
@@ -251,43 +261,37 @@ class QueryOptions:
     grounding: str
     stats: bool
     limits: Limits
+    contexts: tuple[str, ...] = ()
 
     @classmethod
     def from_click(cls, kw: dict[str, Any]) -> "QueryOptions":
         fmt = kw.pop("fmt") or ("json" if kw.pop("as_json") else "text")
         kw.pop("as_json", None)
         explain = kw.pop("explain") or kw["lines"] or kw["derivation"] or kw["why_not"]
-        return cls(fmt=fmt, explain=explain, queries=tuple(kw.pop("queries")), includes=tuple(kw.pop("includes")), **kw)
+        return cls(fmt=fmt, explain=explain, queries=tuple(kw.pop("queries")), includes=tuple(kw.pop("includes")),
+                   contexts=tuple(kw.pop("contexts")), **kw)
 
 
-def _stats(r: Reasoner, clock: list[float]) -> None:
-    """`--stats` (to standard error, so that the answers on standard output stay byte for byte the same)."""
+def _stats(r: Reasoner, clock: list[float], report: dict | None = None) -> None:
+    """`--stats` (to standard error, so that the answers on standard output stay byte for byte the same);
+    with --context, first the line of what the context did (`context_summary`).  The statistics are the
+    contextual reasoner's (its "load" includes applying the context)."""
+    if report is not None:
+        click.echo(context_summary(report), err=True)
     seconds = {"parse": clock[1] - clock[0], "load": clock[2] - clock[1], "queries": clock[3] - clock[2],
                "grounding": r.ground_seconds}
     click.echo(present.stats_text(seconds, r.stats(), r.grounding), err=True)
 
 
-def _show(results, every, nd, prog: Program, o: QueryOptions, criterion: str) -> None:
+def _show(results, every, nd, prog: Program, o: QueryOptions, criterion: str, report: dict | None = None) -> None:
     """Print the answers of `query` (with their explanations) in the chosen format."""
     fmt, explain, derivation, lines, why_not = o.fmt, o.explain, o.derivation, o.lines, o.why_not
     labels = prog.fact_labels() if derivation else None
     namer = present.Namer()
     if fmt == "json":
-        if explain:
-            namer.visit_answers(every, rejected=True, not_defeaters=nd)
-        out = []
-        for text, lit, answers in results:
-            if lit is None:
-                out.append(present.answer_json(answers[0], namer, explain, not_defeaters=nd))
-            else:
-                out.append(
-                    {
-                        "query": str(lit),
-                        "instances": [present.answer_json(a, namer, explain, not_defeaters=nd) for a in answers],
-                        "summary": _summary(answers),
-                    }
-                )
-        click.echo(present.results_json(out, namer, explain, derivation=derivation, fact_labels=labels), nl=False)
+        doc = present.query_document(results, namer, explain, not_defeaters=nd, derivation=derivation,
+                                     fact_labels=labels, context=report)
+        click.echo(present.dumps(doc), nl=False)
         return
     if fmt == "dot":
         click.echo(present.answers_dot(every, namer, ascii_only=o.ascii_only), nl=False)
@@ -296,6 +300,10 @@ def _show(results, every, nd, prog: Program, o: QueryOptions, criterion: str) ->
     if explain:
         namer.visit_answers(every, rejected=why_not, not_defeaters=nd if why_not else None)
     first = True
+    if explain and report is not None:
+        for line in context_lines(report):
+            console.print(line, markup=False, soft_wrap=True)
+        first = False
     for text, lit, answers in results:
         for a in answers:
             if explain:
@@ -319,13 +327,6 @@ def _show(results, every, nd, prog: Program, o: QueryOptions, criterion: str) ->
             else:
                 console.print(present.answer_line(a), markup=False, soft_wrap=True)
             first = False
-
-
-def _summary(answers) -> dict:
-    out: dict[str, int] = {"YES": 0, "NO": 0, "UNDECIDED": 0, "UNKNOWN": 0}
-    for a in answers:
-        out[a.status.value] += 1
-    return out
 
 
 @cli.command()

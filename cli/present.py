@@ -27,6 +27,7 @@ from .jsondoc import (
     arguments_document_json,
     arguments_table_json,
     dumps,
+    query_document,
     results_document,
     results_json,
     rule_json,
@@ -91,7 +92,7 @@ __all__ = [
     "referenced_arguments", "rule_pieces", "rule_renderable", "tree_renderable", "why_not_items",
     # jsondoc
     "JSON_SCHEMA_VERSION", "answer_json", "argument_json", "arguments_document", "arguments_document_json",
-    "arguments_table_json", "dumps", "results_document", "results_json", "rule_json", "tree_json",
+    "arguments_table_json", "dumps", "query_document", "results_document", "results_json", "rule_json", "tree_json",
     # dot
     "ROW_WIDTH", "answers_dot", "drawings",
 ]

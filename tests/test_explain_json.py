@@ -49,6 +49,8 @@ CASES = [
     ["query", f"{P}/example3_khep1_modelling.delp", "choose(box1)", "--explain", "--format", "json"],
     ["query", f"{P}/example3_khep1_modelling.delp", "choose(box2)", "--why-not", "--format", "json"],
     ["query", f"{P}/example1.delp", "fly(box1)", "diff(box1, box3)", "--explain", "--format", "json"],
+    ["query", f"{P}/example3_khep1.delp", "choose(X)", "--explain", "--json", "--context", "- self(khep1). self(khep9).",
+     "--context", "+ self(khep2). choose(X) -< self(khep2), near(X, khep2)."],
     ["args", f"{P}/example2.delp", "pref(box2,box1)", "--format", "json"],
     ["args", f"{P}/example2.delp", "pref(box2,box1)", "--json", "--defeaters", "--derivation"],
     ["args", f"{P}/example2.delp", "pref(X,box1)", "--json"],
