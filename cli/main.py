@@ -54,6 +54,7 @@ class LazyGroup(click.Group):
         "repl": ("delp.cli.repl", "repl_command"),
         "arena": ("delp.arena.cli", "arena"),
         "simulate": ("delp.arena.cli", "simulate"),
+        "serve": ("delp.cli.serve", "serve"),
     }
 
     def invoke(self, ctx):
