@@ -18,11 +18,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Callable, Sequence
 
-from delp import Builtin, DelpError, Literal, Position, Priority, Program, ProgramError, Rule, Var, parse_query
+from delp import Builtin, ContextSet, DelpError, Literal, Position, Priority, Program, ProgramError, Rule, Var, parse_query
 
 from . import present
+from .answering import context_lines
 from .main import CRITERIA
 from .reading import Input, code_chars, is_blank, statement_spans
+from delp.context import describe
 
 if TYPE_CHECKING:
     from .session import Session
@@ -296,7 +298,7 @@ ARGS_FLAGS = ("--derivation", "--defeaters")
 )
 def _args(s: Session, inp: Input, start: int) -> None:
     flags, inp = _take_flags(inp, start, ARGS_FLAGS)
-    r = s.reasoner
+    r = s.view
     for lit in _query_literals(inp, start, ":args"):
         lits = [lit] if lit.is_ground else r.instances(lit)
         found = [(l, r.arguments(l)) for l in lits]
@@ -316,7 +318,7 @@ def _args(s: Session, inp: Input, start: int) -> None:
                     derivation="--derivation" in flags,
                     defeaters=defs,
                     not_defeaters=nds,
-                    fact_labels=s.program.fact_labels() if "--derivation" in flags else None,
+                    fact_labels=r.program.fact_labels() if "--derivation" in flags else None,
                     ascii_only=s.ascii_only,
                     criterion=r.criterion_name,
                 )
@@ -455,6 +457,55 @@ def _criterion(s: Session, inp: Input, start: int) -> None:
     except DelpError as e:
         raise Refused(f"refused (the criterion is unchanged): {e}") from None
     s.say(f"criterion: {s.criterion}")
+
+
+@command(
+    "context",
+    ":context [+|*|- CLAUSES | pop | clear]",
+    "answer the queries under a context (show it, add a set, drop the last, drop all)",
+    "As `delp query --context`: '+ self(khep2).' adds facts, the context prevailing (the program's\n"
+    "complementary facts are left out); '* f.' adds those the program does not contradict; '- f.' leaves\n"
+    "program facts out.  A '+' or '*' set may add defeasible rules.  Each :context adds one set; the\n"
+    "sets apply in order to every query, :explain and :args until :context pop or :context clear.\n"
+    "The program itself is unchanged (:listing, :save).  :context alone shows the sets and what they do.",
+    clauses=True,
+)
+def _context(s: Session, inp: Input, start: int) -> None:
+    rest = inp.text[start:]
+    word = rest.strip()
+    if not word:
+        if not s.context:
+            s.say("no context: queries are answered against the program")
+            return
+        for i, cs in enumerate(s.context, 1):
+            s.say(f"context set {i}: {cs}")
+        for line in context_lines(describe(s.view.context_report)):
+            s.say(line)
+        return
+    if word in ("clear", "pop"):
+        if not s.context:
+            s.say("no context")
+            return
+        s.context = () if word == "clear" else s.context[:-1]
+        s.say("context cleared" if not s.context else f"context: {count(len(s.context), 'set')} left")
+        return
+    at = start + (len(rest) - len(rest.lstrip()))
+    op = inp.text[at]
+    if op not in "+*-":
+        raise UsageError(f"usage: {COMMANDS['context'].usage}\nhint: a context set starts with +, * or -, e.g. :context + self(khep2).")
+    # the clauses keep their place in the input (what comes before them blanked out): errors point into it
+    clauses = "\n" * (inp.line - 1) + "".join(c if c == "\n" else " " for c in inp.text[: at + 1]) + inp.text[at + 1:]
+    n = len(s.context) + 1
+    new = ContextSet.parse(op, clauses, inp.source, s.max_input_bytes)
+    before = s.context
+    s.context = before + (new,)
+    try:
+        view = s.view  # applied now: a set that makes Π contradictory is refused here, not at the next query
+    except DelpError as e:
+        s.context = before
+        raise Refused(f"refused (the context is unchanged): {e}") from None
+    s.say(f"context set {n}: {new}")
+    s.say(context_lines(describe(view.context_report))[0])
 
 
 @command("ground", ":ground", "the relevant ground program (as `delp ground`)")

@@ -24,10 +24,12 @@ from typing import Iterator, Sequence
 
 from rich.console import Console
 
-from delp import Answer, DelpError, Interrupted, Literal, Program, ProgramError, Reasoner, parse_query
+from delp import Answer, Context, ContextSet, DelpError, Interrupted, Literal, Program, ProgramError, Reasoner, parse_query
+from delp.context import describe
 from delp.source import DEFAULT_MAX_INPUT_BYTES
 
 from . import present
+from .answering import context_lines
 from .commands import Quit, UsageError, files_only, resolve, unknown_command
 from .main import make_console
 from .reading import COMMAND, Input, code_chars, ends_with_dot, is_blank, open_construct, statement_spans
@@ -46,6 +48,8 @@ def is_complete(text: str) -> bool:
         cmd = resolve(m.group(1))
         if cmd is not None and cmd.clauses:
             rest = text[m.end():]
+            if cmd.name == "context" and re.fullmatch(r"\s*(clear|pop)\s*", rest):
+                return True
             return is_blank(rest) or ends_with_dot(rest) or re.fullmatch(r"\s*@\w+\s*", rest) is not None
         return True
     return ends_with_dot(text)
@@ -94,6 +98,7 @@ class Session:
         self.changes = 0  # :assert / :retract changes since the files were loaded
         self.timing = False
         self.failures = 0
+        self.context: tuple[ContextSet, ...] = ()  # the sets of :context, applied in order to every query
 
     # --- the reasoner ---------------------------------------------------------------------------
     @property
@@ -103,6 +108,14 @@ class Session:
         if self._reasoner is None:
             self._reasoner = Reasoner(self.program, self.criterion, self.budget)
         return self._reasoner
+
+    @property
+    def view(self) -> Reasoner:
+        """The reasoner queries use: `reasoner` under the session's context (`Reasoner.under`; itself when
+        there is no context)."""
+        if not self.context:
+            return self.reasoner
+        return self.reasoner.under(Context(self.context))
 
     def discard_reasoner(self) -> None:
         self._reasoner = None
@@ -223,7 +236,7 @@ class Session:
 
     # --- answering (the same calls as `delp query`) ---------------------------------------------
     def answers(self, lit: Literal, *, full: bool = False, explain: bool = False) -> list[Answer]:
-        r = self.reasoner
+        r = self.view
         if lit.is_ground:
             return [r.query(lit, full=full, explain=explain)]
         return r.query_instances(lit, full=full, explain=explain)
@@ -246,13 +259,18 @@ class Session:
             self.say(f"% time: {shown}", style="dim")
 
     def explain(self, lit: Literal, *, full: bool, lines: bool, derivation: bool, why_not: bool) -> None:
-        """As `delp query --explain`: the same calls, the same extras, one `Namer` for all instances."""
-        r = self.reasoner
+        """As `delp query --explain`: the same calls, the same extras, one `Namer` for all instances; under
+        a context, what it did first (as `delp query --context ... --explain`)."""
+        r = self.view
         t0 = time.perf_counter()
         answers = self.answers(lit, full=full, explain=True)
         nd = r.non_defeaters_in(answers) if why_not else None
         elapsed = time.perf_counter() - t0
-        labels = self.program.fact_labels() if derivation else None
+        labels = r.program.fact_labels() if derivation else None
+        if r.context_report is not None:
+            for line in context_lines(describe(r.context_report)):
+                self.say(line)
+            self.out.print()
         if not answers:
             self.say(f"{lit}: no ground instances (the program has no constants)")
         namer = present.Namer()

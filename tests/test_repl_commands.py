@@ -12,6 +12,7 @@ from delp.cli import commands
 from delp.cli.commands import COMMANDS, Quit
 from delp.cli.reading import Input
 
+from helpers import PROGRAMS
 from repl_helpers import BIRDS, EXAMPLE2, piped, run, session
 
 
@@ -271,3 +272,86 @@ def test_load_and_reload(tmp_path):
     assert s.program is before and "no such file" in err.getvalue()
     assert run(s, out, f":load {EXAMPLE2}", "choose(box2).").splitlines()[-1] == "choose(box2): YES"
     assert s.files == [EXAMPLE2]
+
+
+# --- context ----------------------------------------------------------------------------------------
+K1 = str(PROGRAMS / "paper" / "example3_khep1.delp")
+K2 = str(PROGRAMS / "paper" / "example3_khep2.delp")
+
+
+def test_context_answers_queries_under_the_sets_in_order():
+    # the paper's P3.2 is Π3.1 − {self(khep1)} ∪ {self(khep2)}: khep2's answers, the program unchanged
+    s, out, _ = session(K1)
+    before = s.program
+    plain = run(s, out, "choose(X).")
+    got = run(s, out, ":context - self(khep1).", ":context + self(khep2).")
+    assert got.splitlines() == [
+        "context set 1: - self(khep1).",
+        "context: added 0, left out 1, ignored 0",
+        "context set 2: + self(khep2).",
+        "context: added 1, left out 1, ignored 0",
+    ]
+    s2, out2, _ = session(K2)
+    assert run(s, out, "choose(X).") == run(s2, out2, "choose(X).") != plain
+    assert s.program is before
+    assert run(s, out, ":context").splitlines() == [
+        "context set 1: - self(khep1).",
+        "context set 2: + self(khep2).",
+        "context: added 1, left out 1, ignored 0",
+        "  added: self(khep2).",
+        "  left out: @74 self(khep1).",
+    ]
+
+
+def test_explain_and_args_under_a_context_are_those_of_the_changed_program():
+    s, out, _ = session(K1)
+    run(s, out, ":context - self(khep1).", ":context + self(khep2).")
+    s2, out2, _ = session(K2)
+    got = run(s, out, ":explain choose(box1) --why-not").splitlines()
+    assert got[:4] == ["context: added 1, left out 1, ignored 0", "  added: self(khep2).", "  left out: @74 self(khep1).", ""]
+    assert got[4:] == run(s2, out2, ":explain choose(box1) --why-not").splitlines()
+    assert run(s, out, ":args ~choose(box1)") == run(s2, out2, ":args ~choose(box1)")
+
+
+def test_context_pop_and_clear_go_back_to_the_program():
+    s, out, _ = session(K1)
+    plain = run(s, out, "choose(X).")
+    run(s, out, ":context - self(khep1).", ":context + self(khep2).")
+    assert run(s, out, ":context pop") == "context: 1 set left\n"
+    assert len(s.context) == 1
+    assert run(s, out, ":context clear") == "context cleared\n"
+    assert run(s, out, "choose(X).") == plain
+    assert run(s, out, ":context clear", ":context") == "no context\nno context: queries are answered against the program\n"
+
+
+def test_a_bad_context_set_is_reported_with_its_position_and_changes_nothing():
+    s, out, err = session(K1)
+    run(s, out, ":context + self(khep2).")
+    for text, what in [
+        (":context + a. ~a.", "<input>:1:15: error: the '+' context set holds both a and ~a"),
+        (":context + near(box1 khep2).", "<input>:1:22: error: unexpected name 'khep2'"),
+        (":context + a <- b.", "<input>:1:12: error: a context holds facts and defeasible rules, not strict rules"),
+        (":context ? a.", "error: usage: :context"),
+        (':context + #include "x.delp".', "#include"),
+    ]:
+        start = err.tell()
+        run(s, out, text)
+        err.seek(start)
+        msg = err.read()
+        assert what in msg, (text, msg)
+        assert len(s.context) == 1
+
+
+def test_a_context_that_makes_pi_contradictory_is_refused():
+    s, out, err = session(EXAMPLE2)
+    run(s, out, ":context + far(box2, store).")  # with near(box2, store), (16) derives a contradiction
+    assert s.context == ()
+    assert err.getvalue().startswith("<input>:1: refused (the context is unchanged): the strict part")
+
+
+def test_context_input_is_complete_at_a_dot_or_a_word():
+    from delp.cli.session import is_complete
+
+    assert is_complete(":context") and is_complete(":context clear") and is_complete(":context pop")
+    assert not is_complete(":context + self(khep2)") and is_complete(":context + self(khep2).")
+    assert is_complete(":context + self(khep2).\n  near(box1, khep2).")
