@@ -161,6 +161,10 @@ decider_options = [
     click.option("--criterion", type=click.Choice(["specificity", "priorities"]), default="specificity", show_default=True),
     click.option("--max-tree-nodes", type=click.IntRange(1), default=50_000, show_default=True,
                  help="Engine budget per query; an exhausted query counts as BUDGET (not warranted)."),
+    click.option("--server", "servers", multiple=True, metavar="URL",
+                 help="Decide through `delp serve` at URL (http://127.0.0.1:8765), the perceptions sent as "
+                      "contexts: a server of rules.delp for level 0, of rules.delp modelling.delp for levels "
+                      ">= 1 (give both for mixed levels; docs/server.md)."),
 ]
 
 
@@ -270,7 +274,7 @@ def _output(text: str, output: str, force: bool) -> Path | None:
 @click.option("--force", is_flag=True, help="Overwrite an existing --program file.")
 @_errors
 def decide(scenario, robot, boxes, robots, seed, level, fallback, tie_break, rules_dir, criterion, max_tree_nodes,
-           as_json, no_timing, program_file, force):
+           servers, as_json, no_timing, program_file, force):
     """ROBOT's decision on SCENARIO as the camera sees it now: the status of choose(B) for every box, the box
     it takes and why, and (with --modelling-level) what it models the other robots to choose.
 
@@ -291,7 +295,7 @@ def decide(scenario, robot, boxes, robots, seed, level, fallback, tie_break, rul
         _refuse(out_path, force, "--program")
     policy = _policy(tie_break, fallback)
     decider = Decider.from_rules(rules_dir, policy=policy, criterion=criterion, need_modelling=level > 0,
-                                 max_tree_nodes=max_tree_nodes)
+                                 max_tree_nodes=max_tree_nodes, servers=tuple(servers))
     frame = perceive(sc.world, sc.thresholds)
     d = decider.decide(frame, who, level)
     if out_path is not None:
@@ -359,7 +363,7 @@ def _levels(values: tuple[str, ...]) -> tuple[tuple[str, int], ...]:
 @click.option("--force", is_flag=True, help="Overwrite existing output files.")
 @_errors
 def simulate(scenario, boxes, robots, seed, level, robot_levels, occlusion, max_steps, fallback, tie_break, rules_dir,
-             criterion, max_tree_nodes, as_json, no_timing, svg_file, dump_dir, force):
+             criterion, max_tree_nodes, servers, as_json, no_timing, svg_file, dump_dir, force):
     """Run robots that decide by DeLP which box to take to the store, until every box is delivered.
 
     \b
@@ -390,7 +394,7 @@ def simulate(scenario, boxes, robots, seed, level, robot_levels, occlusion, max_
             raise ArenaError(f"{ddir} already holds .delp files; not overwriting them (use --force)", "--dump-dir")
     config = SimConfig(modelling_level=level, levels=levels, occlusion=occlusion, seed=seed if seed is not None else 0,
                        max_steps=max_steps, policy=policy, criterion=criterion, rules_dir=rules_dir,
-                       max_tree_nodes=max_tree_nodes)
+                       max_tree_nodes=max_tree_nodes, servers=tuple(servers))
     err = Console(stderr=True, highlight=False)
     if err.is_terminal and not as_json:
         # a live line on the terminal (never in pipes or files): decisions as they are taken

@@ -277,8 +277,13 @@ class Decider:
     @classmethod
     def from_rules(cls, rules_dir: str | os.PathLike | None = None, *, policy: Policy = Policy(),
                    criterion: str = "specificity", need_modelling: bool = True,
-                   max_tree_nodes: int = 50_000) -> "Decider":
+                   max_tree_nodes: int = 50_000, servers: tuple[str, ...] = ()) -> "Decider":
+        """With ``servers`` (``--server URL``), the robots decide through `delp serve` (`arena.remote`)."""
         d = find_rules_dir(rules_dir, need_modelling=need_modelling)
+        if servers:
+            from .remote import ServerEngine
+
+            return cls(ServerEngine(servers, d, criterion, max_tree_nodes=max_tree_nodes), policy)
         return cls(DelpEngine(d, criterion, max_tree_nodes=max_tree_nodes), policy)
 
     def decide(self, perception: Perception, robot: str, level: int = 0,

@@ -40,6 +40,7 @@ class SimConfig:
     criterion: str = "specificity"
     rules_dir: str | None = None
     max_tree_nodes: int = 50_000  # engine budget per query (count, not time: runs stay deterministic)
+    servers: tuple[str, ...] = ()  # decide through `delp serve` (arena.remote) instead of in this process
     control: ControlConfig = ControlConfig()
     check_invariants: bool = False  # verify world invariants after every step (tests)
     trajectory_step: float = 1.0  # cm between two recorded trajectory points
@@ -167,7 +168,8 @@ def run(
     need_modelling = any(config.level_of(r.name) > 0 for r in world.robots)
     if decider is None:
         decider = Decider.from_rules(config.rules_dir, policy=config.policy, criterion=config.criterion,
-                                     need_modelling=need_modelling, max_tree_nodes=config.max_tree_nodes)
+                                     need_modelling=need_modelling, max_tree_nodes=config.max_tree_nodes,
+                                     servers=config.servers)
     rng = random.Random(config.seed)
     names = sorted(r.name for r in world.robots)
     tasks: dict[str, Task | None] = {n: None for n in names}

@@ -135,8 +135,8 @@ def parse_request(doc: Any, max_queries: int = DEFAULT_MAX_QUERIES) -> QueryRequ
     if unknown:
         raise bad(f"unknown field(s): {', '.join(unknown)} (fields: queries, context, explain, full, budget)")
     queries = doc.get("queries")
-    if not isinstance(queries, list) or not queries or not all(_text(q) for q in queries):
-        raise bad('"queries" must be a non-empty list of strings, e.g. ["choose(box1)"]')
+    if not isinstance(queries, list) or not all(_text(q) for q in queries):
+        raise bad('"queries" must be a list of strings, e.g. ["choose(box1)"]')
     if len(queries) > max_queries:
         raise RequestError(413, f"too many queries: {len(queries)} (this server answers at most {max_queries} per request)",
                            "too_many_queries", limit=max_queries)

@@ -100,7 +100,7 @@ def test_without_a_context_there_is_no_context_object(client):
     [
         b"not json",
         b"[1, 2]",
-        json.dumps({"queries": []}).encode(),
+        json.dumps({"context": []}).encode(),
         json.dumps({"queries": "choose(box1)"}).encode(),
         json.dumps({"queries": ["choose(box1)"], "context": [{"op": "+"}]}).encode(),
         json.dumps({"queries": ["choose(box1)"], "context": {"op": "+", "clauses": "a."}}).encode(),
@@ -118,6 +118,14 @@ def test_a_malformed_body_is_400(client, body):
     assert r.status_code == 400
     err = r.json()["error"]
     assert err["kind"] == "bad_request" and err["message"]
+
+
+def test_no_queries_only_checks_the_context(client):
+    # the arena sends a frame with no box left: the context is still applied (and a contradiction found)
+    ok = client.post("/query", json={"queries": [], "context": CONTEXT})
+    assert ok.status_code == 200 and ok.json()["results"] == [] and ok.json()["context"]["added"][0] == "self(khep1)."
+    bad = client.post("/query", json={"queries": [], "context": [{"op": "+", "clauses": "near(box1, khep1). far(box1, khep1)."}]})
+    assert bad.status_code == 422 and bad.json()["error"]["kind"] == "contradictory_strict_part"
 
 
 def test_a_syntax_error_is_422_with_its_position(client):
@@ -328,3 +336,56 @@ def test_workers_are_processes_and_ctrl_c_stops_them():
     _out, err = s.proc.communicate()
     assert code in (0, 130), err
     assert "Traceback" not in err
+
+
+# --- the arena on a server --------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def arena_servers():
+    plain = Served(RULES)
+    try:
+        modelling = Served(RULES, str(PROGRAMS / "paper" / "modelling.delp"))
+    except BaseException:
+        plain.stop()
+        raise
+    yield plain, modelling
+    assert plain.stop() == 0 and modelling.stop() == 0
+
+
+def test_robots_decide_on_a_server_as_in_process(arena_servers):
+    from delp.arena.decide import Decider
+    from delp.arena.perception import perceive
+    from delp.arena.scenario import load
+
+    plain, modelling = arena_servers
+    sc = load("fig1c")
+    frame = perceive(sc.world, sc.thresholds)
+    local = Decider.from_rules()
+    remote = Decider.from_rules(servers=(plain.url, modelling.url))
+    for level in (0, 1, 2):
+        for robot in sorted(r.name for r in sc.world.robots):
+            a, b = local.decide(frame, robot, level), remote.decide(frame, robot, level)
+            assert (b.answers, b.chosen, b.reason, b.modelled, b.program) == (a.answers, a.chosen, a.reason, a.modelled, a.program)
+    assert remote.engine.requests > 0
+
+
+def test_simulate_on_a_server_is_the_same_run(arena_servers):
+    plain, modelling = arena_servers
+    args = ["simulate", "fig1c", "--modelling-level", "1", "--json", "--no-timing"]
+    here = CliRunner().invoke(cli, args)
+    there = CliRunner().invoke(cli, [*args, "--server", plain.url, "--server", modelling.url])
+    assert here.exit_code == 0 and there.exit_code == 0, there.output
+    assert json.loads(there.output) == json.loads(here.output)
+
+
+def test_the_arena_checks_what_the_server_holds(arena_servers, tmp_path):
+    plain, modelling = arena_servers
+    r = CliRunner().invoke(cli, ["arena", "decide", "fig1c", "--modelling-level", "1", "--server", plain.url])
+    assert r.exit_code == 2 and "modelling levels >= 1 need a server started as: delp serve" in r.output
+    other = Served(K1)
+    try:
+        r = CliRunner().invoke(cli, ["arena", "decide", "fig1c", "--server", other.url])
+        assert r.exit_code == 2 and "not the arena's rules" in r.output
+    finally:
+        other.stop()
+    r = CliRunner().invoke(cli, ["arena", "decide", "fig1c", "--server", f"127.0.0.1:{free_port()}"])
+    assert r.exit_code == 2 and "cannot reach the delp server" in r.output and "Traceback" not in r.output
