@@ -78,7 +78,9 @@ def serve(files, host, port, workers, criterion, grounding, max_body_bytes, max_
     signal.signal(signal.SIGTERM, _stop)
     try:
         if workers == 1:
-            uvicorn.run(server.create_app(engine=engine), host=host, port=port, log_level=log_level,
+            app = server.create_app(engine=engine)
+            server.settle()
+            uvicorn.run(app, host=host, port=port, log_level=log_level,
                         timeout_graceful_shutdown=5)
         else:
             del engine  # each worker process loads its own copy

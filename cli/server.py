@@ -52,6 +52,7 @@ from delp import (
     Program,
     ProgramError,
     Reasoner,
+    no_cyclic_gc,
 )
 from delp.source import DEFAULT_MAX_INPUT_BYTES
 
@@ -252,7 +253,7 @@ class Engine:
 
     def answer(self, req: QueryRequest) -> dict:
         """The `delp query --json` document of the request (raises `DelpError`)."""
-        with self.lock:
+        with self.lock, no_cyclic_gc():  # the collector would scan every cached reasoner's memo tables
             try:
                 base = self._reasoner(clamp(self.config.budget, req.budget))
                 view, report = contextual(base, req.context, self.config.max_input_bytes)
@@ -370,4 +371,15 @@ def create_app(config: ServerConfig | None = None, engine: Engine | None = None)
 def app_from_env() -> Starlette:
     """The application factory of each worker process of ``delp serve --workers N`` (uvicorn's import
     string ``delp.cli.server:app_from_env``): the configuration comes in `CONFIG_ENV`."""
-    return create_app(ServerConfig.from_env(os.environ[CONFIG_ENV]))
+    app = create_app(ServerConfig.from_env(os.environ[CONFIG_ENV]))
+    settle()
+    return app
+
+
+def settle() -> None:
+    """After loading, in a server process: move what is loaded out of the cyclic collector's reach
+    (`gc.freeze`), so that its collections do not scan the program and the base reasoner again and again."""
+    import gc
+
+    gc.collect()
+    gc.freeze()
