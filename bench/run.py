@@ -29,6 +29,24 @@ from delp import Program, Reasoner  # noqa: E402
 EXPECT = re.compile(r"^%\s*expect:\s*(?P<query>.+?)\s*=>\s*(?P<answer>[A-Z]+)\s*$")
 
 
+KEPT_SECTIONS = ("## The server under load (`delp serve`)",)  # written by bench/server_load.py
+
+
+def _kept_sections(path: Path) -> str:
+    """The sections of ``path`` other benchmarks write (`KEPT_SECTIONS`), kept as they are."""
+    import re
+
+    if not path.exists():
+        return ""
+    text = path.read_text(encoding="utf-8")
+    found = []
+    for title in KEPT_SECTIONS:
+        m = re.search(rf"^{re.escape(title)}\n.*?(?=^## |\Z)", text, flags=re.S | re.M)
+        if m:
+            found.append(m.group(0).rstrip("\n") + "\n")
+    return "\n".join(found)
+
+
 def machine() -> str:
     cpu = platform.processor() or "unknown CPU"
     try:
@@ -179,7 +197,9 @@ def main() -> None:
             lines += arena_decision.report(((16, 0), (32, 0)), repeat=max(1, min(args.repeat, 3)))
         else:
             lines += arena_decision.report(repeat=max(1, min(args.repeat, 3)))  # its default cases
-    Path(args.out).write_text("\n".join(lines) + "\n", encoding="utf-8")
+    out = Path(args.out)
+    kept = _kept_sections(out)
+    out.write_text("\n".join(lines) + "\n" + ("\n" + kept if kept else ""), encoding="utf-8")
     print("\n".join(lines))
 
 

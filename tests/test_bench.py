@@ -43,3 +43,20 @@ box(box4). big(box4).
     assert (kept, classes) == (["box1", "box2", "box4"], 2)
     assert "@52 choose(X) -< diff(X, Y), pref(X, Y)." in small and "self(khep1)." in small
     assert "box3" not in small and "big(box4)." in small
+
+
+def test_the_server_load_section_replaces_only_itself(tmp_path):
+    import run
+    import server_load
+
+    doc = tmp_path / "benchmarks.md"
+    doc.write_text("# Benchmarks\n\n## A\n\nfirst\n\n## B\n\nsecond\n", encoding="utf-8")
+    server_load.write_section(doc, [server_load.SECTION, "", "| old |"])
+    server_load.write_section(doc, [server_load.SECTION, "", "| new |"])
+    text = doc.read_text(encoding="utf-8")
+    assert text == f"# Benchmarks\n\n## A\n\nfirst\n\n## B\n\nsecond\n\n{server_load.SECTION}\n\n| new |\n"
+    # bench/run.py rewrites the file but keeps the section
+    assert run._kept_sections(doc) == f"{server_load.SECTION}\n\n| new |\n"
+    doc.write_text(f"# B\n\n{server_load.SECTION}\n\n| x |\n\n## After\n\nkept\n", encoding="utf-8")
+    server_load.write_section(doc, [server_load.SECTION, "", "| y |"])
+    assert doc.read_text(encoding="utf-8") == f"# B\n\n{server_load.SECTION}\n\n| y |\n\n## After\n\nkept\n"
