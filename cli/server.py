@@ -25,6 +25,7 @@ docs/server.md.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import logging
@@ -33,7 +34,7 @@ import os
 import threading
 from collections import OrderedDict
 from dataclasses import asdict, dataclass, field, replace
-from typing import Any
+from typing import Any, AsyncIterator
 
 from starlette.applications import Starlette
 from starlette.exceptions import HTTPException
@@ -232,6 +233,7 @@ class Engine:
         self.base = Reasoner(self.program, config.criterion, config.budget, grounding=config.grounding)
         self._lowered: OrderedDict[Budget, Reasoner] = OrderedDict()
         self.lock = threading.Lock()
+        self._running: Reasoner | None = None  # the reasoner answering now (for `interrupt`)
         text = str(self.program)
         self.info = {
             "files": list(config.files),
@@ -257,6 +259,7 @@ class Engine:
             try:
                 base = self._reasoner(clamp(self.config.budget, req.budget))
                 view, report = contextual(base, req.context, self.config.max_input_bytes)
+                self._running = view
                 results = answer_queries(view, req.queries, full=req.full, trees=req.explain)
                 nd = view.non_defeaters_in([a for _, _, ans in results for a in ans]) if req.explain else None
                 return query_document(results, _namer(), req.explain, not_defeaters=nd, context=report)
@@ -268,6 +271,15 @@ class Engine:
             except BaseException:
                 self._forget()  # a bug: the memo tables are not trusted any more
                 raise
+            finally:
+                self._running = None
+
+    def interrupt(self) -> None:
+        """Stop the request under way at its next budget check (`Reasoner.interrupt`; from any thread):
+        it is answered 503, and the reasoners are made afresh."""
+        r = self._running
+        if r is not None:
+            r.interrupt()
 
     def _forget(self) -> None:
         self.base = Reasoner(self.program, self.config.criterion, self.config.budget, grounding=self.config.grounding)
@@ -362,9 +374,15 @@ def create_app(config: ServerConfig | None = None, engine: Engine | None = None)
         return _error(500, {"message": f"internal error: {type(exc).__name__} (logged by the server; please report it)",
                             "kind": "internal"})
 
+    @contextlib.asynccontextmanager
+    async def lifespan(app: Starlette) -> AsyncIterator[None]:
+        yield
+        engine.interrupt()  # stopping: a long query under way ends now rather than at its time budget
+
     return Starlette(
         routes=[Route("/health", health, methods=["GET"]), Route("/query", query, methods=["POST"])],
         exception_handlers={HTTPException: not_found, Exception: internal},
+        lifespan=lifespan,
     )
 
 
