@@ -34,8 +34,13 @@ def contextual(r: Reasoner, specs: Sequence[str | tuple[str, str]],
     if not specs:
         return r, None
     view = r.under(Context.parse([_split(s) for s in specs], max_input_bytes))
+    return view, report_of(view)
+
+
+def report_of(view: Reasoner) -> dict:
+    """What the context of ``view`` (a reasoner made by `Reasoner.under`) did, as plain data."""
     report = view.context_report
-    return view, (describe(report) if report is not None else describe_empty())
+    return describe(report) if report is not None else describe_empty()
 
 
 def _split(spec: str | tuple[str, str]) -> str | tuple[str, str]:

@@ -21,10 +21,9 @@ from typing import TYPE_CHECKING, Callable, Sequence
 from delp import Builtin, ContextSet, DelpError, Literal, Position, Priority, Program, ProgramError, Rule, Var, parse_query
 
 from . import present
-from .answering import context_lines
+from .answering import context_lines, report_of
 from .main import CRITERIA
 from .reading import Input, code_chars, is_blank, statement_spans
-from delp.context import describe
 
 if TYPE_CHECKING:
     from .session import Session
@@ -479,7 +478,7 @@ def _context(s: Session, inp: Input, start: int) -> None:
             return
         for i, cs in enumerate(s.context, 1):
             s.say(f"context set {i}: {cs}")
-        for line in context_lines(describe(s.view.context_report)):
+        for line in context_lines(report_of(s.view)):
             s.say(line)
         return
     if word in ("clear", "pop"):
@@ -505,7 +504,7 @@ def _context(s: Session, inp: Input, start: int) -> None:
         s.context = before
         raise Refused(f"refused (the context is unchanged): {e}") from None
     s.say(f"context set {n}: {new}")
-    s.say(context_lines(describe(view.context_report))[0])
+    s.say(context_lines(report_of(view))[0])
 
 
 @command("ground", ":ground", "the relevant ground program (as `delp ground`)")

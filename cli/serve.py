@@ -52,8 +52,8 @@ def serve(files, host, port, workers, criterion, grounding, max_body_bytes, max_
       curl -s localhost:8765/query -d '{"queries": ["choose(box1)"], "context": [{"op": "+", "clauses": "self(khep1)."}]}'
     """
     try:
-        import starlette  # noqa: F401
-        import uvicorn
+        import starlette  # type: ignore[import-not-found, unused-ignore]  # noqa: F401
+        import uvicorn  # type: ignore[import-not-found, unused-ignore]
     except ImportError:
         click.echo(f"error: {INSTALL_HINT}", err=True)
         sys.exit(1)

@@ -36,11 +36,11 @@ from collections import OrderedDict
 from dataclasses import asdict, dataclass, field, replace
 from typing import Any, AsyncIterator
 
-from starlette.applications import Starlette
-from starlette.exceptions import HTTPException
-from starlette.requests import Request
-from starlette.responses import JSONResponse, Response
-from starlette.routing import Route
+from starlette.applications import Starlette  # type: ignore[import-not-found, unused-ignore]  # the server extra
+from starlette.exceptions import HTTPException  # type: ignore[import-not-found, unused-ignore]  # the server extra
+from starlette.requests import Request  # type: ignore[import-not-found, unused-ignore]  # the server extra
+from starlette.responses import JSONResponse, Response  # type: ignore[import-not-found, unused-ignore]  # the server extra
+from starlette.routing import Route  # type: ignore[import-not-found, unused-ignore]  # the server extra
 
 from delp import (
     Budget,
@@ -186,7 +186,7 @@ def _text(x: Any) -> bool:
 
 def clamp(server: Budget, asked: dict[str, float]) -> Budget:
     """The server's budget, lowered (never raised) by what a request asks."""
-    lowered = {}
+    lowered: dict[str, Any] = {}
     for fld, value in asked.items():
         limit = getattr(server, fld)
         v = min(value, limit)
@@ -364,10 +364,12 @@ def create_app(config: ServerConfig | None = None, engine: Engine | None = None)
             return _error(status, body)
         return JSONResponse(result)
 
-    async def not_found(request: Request, exc: HTTPException) -> Response:
+    async def not_found(request: Request, exc: Exception) -> Response:
+        status = exc.status_code if isinstance(exc, HTTPException) else 400
+        detail = exc.detail if isinstance(exc, HTTPException) else str(exc)
         msg = {404: f"no such path: {request.url.path} (paths: GET /health, POST /query)",
-               405: f"{request.method} is not allowed on {request.url.path}"}.get(exc.status_code, exc.detail)
-        return _error(exc.status_code, {"message": msg, "kind": "http"})
+               405: f"{request.method} is not allowed on {request.url.path}"}.get(status, detail)
+        return _error(status, {"message": msg, "kind": "http"})
 
     async def internal(request: Request, exc: Exception) -> Response:
         log.exception("internal error while answering %s %s", request.method, request.url.path)
