@@ -151,7 +151,7 @@ def results_document(
     return doc
 
 
-def summary(answers: Sequence[Answer]) -> dict[str, int]:
+def summary_json(answers: Sequence[Answer]) -> dict[str, int]:
     """How many instances of a query got each answer (the ``summary`` of an instances object)."""
     out: dict[str, int] = {"YES": 0, "NO": 0, "UNDECIDED": 0, "UNKNOWN": 0}
     for a in answers:
@@ -187,7 +187,7 @@ def query_document(
                 {
                     "query": str(lit),
                     "instances": [answer_json(a, namer, explain, not_defeaters=not_defeaters) for a in answers],
-                    "summary": summary(answers),
+                    "summary": summary_json(answers),
                 }
             )
     return results_document(out, namer, derivation=derivation, fact_labels=fact_labels, context=context)

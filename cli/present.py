@@ -21,6 +21,7 @@ from __future__ import annotations
 from .dot import ROW_WIDTH, answers_dot, drawings
 from .jsondoc import (
     JSON_SCHEMA_VERSION,
+    QueryResults,
     answer_json,
     argument_json,
     arguments_document,
@@ -31,6 +32,7 @@ from .jsondoc import (
     results_document,
     results_json,
     rule_json,
+    summary_json,
     tree_json,
 )
 from .layout import AsciiOnly, Hanging, Piece, prose, words
@@ -92,7 +94,8 @@ __all__ = [
     "referenced_arguments", "rule_pieces", "rule_renderable", "tree_renderable", "why_not_items",
     # jsondoc
     "JSON_SCHEMA_VERSION", "answer_json", "argument_json", "arguments_document", "arguments_document_json",
-    "arguments_table_json", "dumps", "query_document", "results_document", "results_json", "rule_json", "tree_json",
+    "arguments_table_json", "dumps", "query_document", "results_document", "results_json", "rule_json", "summary_json",
+    "tree_json", "QueryResults",
     # dot
     "ROW_WIDTH", "answers_dot", "drawings",
 ]

@@ -389,3 +389,14 @@ def test_the_arena_checks_what_the_server_holds(arena_servers, tmp_path):
         other.stop()
     r = CliRunner().invoke(cli, ["arena", "decide", "fig1c", "--server", f"127.0.0.1:{free_port()}"])
     assert r.exit_code == 2 and "cannot reach the delp server" in r.output and "Traceback" not in r.output
+
+
+def test_a_port_already_taken_is_reported_and_exits_1():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        s.listen()
+        port = s.getsockname()[1]
+        r = subprocess.run([str(DELP), "serve", RULES, "--port", str(port), "--log-level", "error"],
+                           capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1
+    assert f"error: the server could not start on 127.0.0.1:{port}" in r.stderr and "Traceback" not in r.stderr

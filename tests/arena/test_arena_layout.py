@@ -17,6 +17,8 @@ def test_only_decide_talks_to_the_engine():
         uses = [u.strip() for u in uses if "delp.arena" not in u]
         if f.name == "decide.py":
             assert uses, "decide.py is the adapter"
+        elif f.name == "remote.py":  # the adapter over `delp serve`: it only reads the rules, to check and replay them
+            assert uses == ["from delp import Program", "from delp import ContradictoryStrictPart, Program"], uses
         elif f.name == "errors.py":
             assert uses == ["from delp.errors import DelpError"]  # the base class only
         elif f.name == "scenario.py":  # reads files as delp does (delp.source): not the engine
