@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import random
 import subprocess
 import sys
@@ -294,19 +293,6 @@ def report(rows: list[dict], seed: int) -> list[str]:
     return out
 
 
-def write_section(lines: list[str], path: Path) -> None:
-    """Put the section into docs/benchmarks.md, replacing an earlier one (the rest is bench/run.py's)."""
-    text = path.read_text(encoding="utf-8") if path.exists() else ""
-    block = "\n".join(lines).rstrip("\n") + "\n"
-    if SECTION in text:
-        start = text.index(SECTION)
-        nxt = text.find("\n## ", start + len(SECTION))
-        text = text[:start] + block + ("\n" + text[nxt + 1:] if nxt >= 0 else "")
-    else:
-        text = text.rstrip("\n") + "\n\n" + block
-    path.write_text(text, encoding="utf-8")
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--universities", default="1,5,14", help="sizes, comma-separated")
@@ -318,7 +304,9 @@ def main() -> None:
     lines = report(measure(sizes, args.seed), args.seed)
     print("\n".join(lines))
     if not args.no_write:
-        write_section(lines, Path(args.out))
+        from server_load import write_section  # the one section writer of bench/
+
+        write_section(Path(args.out), lines, SECTION)
 
 
 if __name__ == "__main__":

@@ -30,7 +30,8 @@ import click
 from delp import DelpError, Interrupted
 
 from .commands import Quit
-from .main import CRITERIA, budget_options
+from .main import CRITERIA
+from .options import budget_options
 from .reading import Input, is_blank
 from .session import Session, interruptible, is_complete
 

@@ -61,3 +61,20 @@ def test_lubm_answers_equal_clingos_model():
     # and a person; the head of the department is its chair
     assert {"professor(fu0_d0_u0)", "faculty(fu0_d0_u0)", "employee(fu0_d0_u0)", "person(fu0_d0_u0)",
             "chair(fu0_d0_u0)"} <= set(d["yes"])
+
+
+def test_the_server_load_section_replaces_only_itself(tmp_path):
+    import run
+    import server_load
+
+    doc = tmp_path / "benchmarks.md"
+    doc.write_text("# Benchmarks\n\n## A\n\nfirst\n\n## B\n\nsecond\n", encoding="utf-8")
+    server_load.write_section(doc, [server_load.SECTION, "", "| old |"])
+    server_load.write_section(doc, [server_load.SECTION, "", "| new |"])
+    text = doc.read_text(encoding="utf-8")
+    assert text == f"# Benchmarks\n\n## A\n\nfirst\n\n## B\n\nsecond\n\n{server_load.SECTION}\n\n| new |\n"
+    # bench/run.py rewrites the file but keeps the section
+    assert run._kept_sections(doc) == f"{server_load.SECTION}\n\n| new |\n"
+    doc.write_text(f"# B\n\n{server_load.SECTION}\n\n| x |\n\n## After\n\nkept\n", encoding="utf-8")
+    server_load.write_section(doc, [server_load.SECTION, "", "| y |"])
+    assert doc.read_text(encoding="utf-8") == f"# B\n\n{server_load.SECTION}\n\n| y |\n\n## After\n\nkept\n"
