@@ -58,7 +58,7 @@ from delp import (
 from delp.source import DEFAULT_MAX_INPUT_BYTES
 
 from .answering import answer_queries, contextual
-from .jsondoc import query_document
+from .jsondoc import dumps, query_document
 
 log = logging.getLogger("delp.server")
 
@@ -352,6 +352,8 @@ def create_app(config: ServerConfig | None = None, engine: Engine | None = None)
                 doc = json.loads(raw.decode("utf-8"))
             except (UnicodeDecodeError, ValueError) as e:
                 raise RequestError(400, f"the body is not valid JSON: {e}", "bad_request") from None
+            except RecursionError:  # json's decoder recurses on nesting: a body of "[[[[..." is refused
+                raise RequestError(400, "the body is not valid JSON: nested too deeply", "bad_request") from None
             req = parse_request(doc, config.max_queries)
         except RequestError as e:
             return _error(e.status, e.body)
@@ -362,7 +364,9 @@ def create_app(config: ServerConfig | None = None, engine: Engine | None = None)
         except DelpError as e:
             status, body = error_body(e)
             return _error(status, body)
-        return JSONResponse(result)
+        # written by the iterative encoder of `delp query --json` (a dialectical tree of any depth: the
+        # standard encoder behind JSONResponse stops at the recursion limit)
+        return Response(dumps(result), media_type="application/json")
 
     async def not_found(request: Request, exc: Exception) -> Response:
         status = exc.status_code if isinstance(exc, HTTPException) else 400

@@ -41,7 +41,7 @@ CONTEXT = [{"op": "+", "clauses": PERCEPTION}]
 
 @pytest.fixture(scope="module")
 def client():
-    app = create_app(ServerConfig(files=(RULES,), max_body_bytes=4096, max_queries=5))
+    app = create_app(ServerConfig(files=(RULES,), max_body_bytes=8192, max_queries=5))
     with TestClient(app, raise_server_exceptions=False) as c:
         yield c
 
@@ -111,6 +111,7 @@ def test_without_a_context_there_is_no_context_object(client):
         json.dumps({"queries": ["choose(box1)"], "extra": 1}).encode(),
         "{\"queries\": [\"\udcff\"]}".encode("utf-8", "surrogatepass"),  # not UTF-8
         b'{"queries": ["\\udcff"]}',  # valid JSON, but not text
+        b"[" * 3_000 + b"]" * 3_000,  # nested deeper than the JSON decoder recurses (within the body limit)
     ],
 )
 def test_a_malformed_body_is_400(client, body):
@@ -400,3 +401,25 @@ def test_a_port_already_taken_is_reported_and_exits_1():
                            capture_output=True, text=True, timeout=60)
     assert r.returncode == 1
     assert f"error: the server could not start on 127.0.0.1:{port}" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_a_deep_dialectical_tree_is_answered(tmp_path):
+    # levels(1200) under priorities: an argumentation line 1,200 arguments long; its explanation nests
+    # deeper than the standard JSON encoder recurses, and the server writes it all the same
+    lines = []
+    for i in range(1201):
+        lines += [f"@p{i} a{i} -< true.", f"@q{i} ~a{i} -< a{i + 1}.", f"@q{i} > @p{i}."]
+    prog = tmp_path / "levels.delp"
+    prog.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    from delp import Budget
+
+    app = create_app(ServerConfig(files=(str(prog),), criterion="priorities", budget=Budget(seconds=120)))
+    with TestClient(app, raise_server_exceptions=False) as c:
+        r = c.post("/query", json={"queries": ["a0"], "explain": True})
+    assert r.status_code == 200, r.text[:300]
+    # (the client's own JSON decoder would stop at the recursion limit too: read the text)
+    # a1200 stands undefeated at the end (a1201 has no argument), so ~a1199 is defeated ... and a0 is
+    # warranted: the line alternates down to it
+    first = r.text.index('"answer": ')
+    assert r.text[first:].startswith('"answer": "YES"') and '"query": "a0"' in r.text[:first]
+    assert r.text.count('"children": [') >= 1_200  # the whole line, one node per level
