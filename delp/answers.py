@@ -109,7 +109,7 @@ class Argument:
         return f"<{{{rules}}}, {self.conclusion}>"
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False)
 class TreeNode:
     """A node of a marked dialectical tree.
 
@@ -117,6 +117,9 @@ class TreeNode:
     counter-arguing at the sub-argument ``attacked`` of the parent (None at the root).  ``rejected`` lists
     defeaters of this node's argument that could not extend the line, with the acceptability condition they
     break.  ``pruned`` is true when the answering procedure stopped exploring after an undefeated defeater.
+
+    Equality and hashing are structural, as for a dataclass, but computed without recursion (a tree is as
+    deep as its longest argumentation line) and once per shared subtree.
     """
 
     argument: Argument
@@ -150,6 +153,38 @@ class TreeNode:
             n += 1
             stack.extend(x.children)
         return n
+
+    def _own(self) -> tuple:
+        return (self.argument, self.mark, self.kind, self.attacked, self.rejected, self.pruned, len(self.children))
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, TreeNode):
+            return NotImplemented
+        seen: set[tuple[int, int]] = set()
+        stack: list[tuple[TreeNode, TreeNode]] = [(self, other)]
+        while stack:
+            a, b = stack.pop()
+            if a is b or (id(a), id(b)) in seen:
+                continue
+            seen.add((id(a), id(b)))
+            if a._own() != b._own():
+                return False
+            stack.extend(zip(a.children, b.children))
+        return True
+
+    def __hash__(self) -> int:
+        done: dict[int, int] = {}
+        stack: list[tuple[TreeNode, bool]] = [(self, False)]
+        while stack:
+            n, post = stack.pop()
+            if id(n) in done:
+                continue
+            if post:
+                done[id(n)] = hash((n._own(), tuple(done[id(c)] for c in n.children)))
+                continue
+            stack.append((n, True))
+            stack.extend((c, False) for c in n.children if id(c) not in done)
+        return done[id(self)]
 
 
 @dataclass(frozen=True, slots=True)

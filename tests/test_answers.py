@@ -128,3 +128,18 @@ def test_argument_views_print_rules_and_conclusion():
     assert str(a) == "<{pacifist(nixon) -< quaker(nixon)}, pacifist(nixon)>"
     assert repr(a).startswith("Argument(key=")
     assert isinstance(a, Argument)
+
+
+def test_deep_trees_compare_and_hash_without_recursion():
+    # levels(1500) under priorities: one argumentation line 1,500 arguments long (a tree as deep as its
+    # longest line); two reasoners give equal trees, with equal hashes, and a different query does not
+    lines = []
+    for i in range(1501):
+        lines += [f"@p{i} a{i} -< true.", f"@q{i} ~a{i} -< a{i + 1}.", f"@q{i} > @p{i}."]
+    text = "\n".join(lines)
+    a = Reasoner(Program.from_text(text), "priorities").query("a0", explain=True)
+    b = Reasoner(Program.from_text(text), "priorities").query("a0", explain=True)
+    assert a.trees[0].size() > 1_500
+    assert a.trees == b.trees and hash(a.trees[0]) == hash(b.trees[0]) and a == b
+    c = Reasoner(Program.from_text(text), "priorities").query("a1", explain=True)
+    assert c.trees[0] != a.trees[0]
