@@ -113,6 +113,7 @@ class Reasoner:
             self.ground_seconds = 0.0  # time spent in demand-driven grounding (statistics)
             self.resets = 0  # times a cut-short demand made the engine start afresh (statistics)
             self.symmetric_answers = 0  # `status` calls answered through a symmetry (statistics)
+            self.strict_statuses = 0  # `status` calls answered from Π's consequences (statistics)
             self.twin_roots = 0  # roots of plain queries marked defeated through a symmetry (statistics)
             self.orbit_skips = 0  # defeaters of plain queries settled as images of earlier ones (statistics)
             self._start_engine()  # (indexing the facts is loading too: under its budgets)
@@ -259,7 +260,9 @@ class Reasoner:
         It may be read off without a search: from the complement's status (Def. 5.3), or from an earlier
         query of this reasoner that a symmetry of the program maps onto this one — a renaming of
         constants under which the facts the reasoning has looked at are mapped onto facts
-        (`delp.symmetry`; docs/semantics.md, *Symmetry*).  `symmetric_answers` counts those."""
+        (`delp.symmetry`; docs/semantics.md, *Symmetry*).  `symmetric_answers` counts those.  A literal
+        that Π derives is YES, and one whose complement Π derives is NO, in O(1): the empty argument has
+        no counter-argument (`strict_statuses` counts those)."""
         lit = self.parse(query)
         early = self._outside(lit, False)
         if early is not None:
@@ -270,6 +273,11 @@ class Reasoner:
         comp = self._statuses.get(lit.complement())
         if comp is not None:
             return self._flip(comp)
+        strict = self._strict_status(lit)
+        if strict is not None:
+            self.strict_statuses += 1
+            self._statuses[lit] = strict
+            return strict
         for target, flip in ((lit, False), (lit.complement(), True)):
             src = self.symmetry.source(_candidates(self._searched.get(_shape(target), [])), target)
             if src is not None:
@@ -277,6 +285,27 @@ class Reasoner:
                 got = self._statuses[lit] = self._flip(self._statuses[src]) if flip else self._statuses[src]
                 return got
         return self.query(lit, trees=False).status
+
+    def _strict_status(self, lit: Literal) -> Status | None:
+        """YES if Π derives ``lit``, NO if Π derives its complement, else None — read off the strict
+        closure (ground whole) or Π's consequences (computed when loading, for demand grounding), without
+        grounding or building anything.  (The empty argument for a literal Π derives has no
+        counter-argument: one for the complement would be contradictory with Π.)"""
+        if self._grounder is None:
+            lid = self.gp.index.get(lit)
+            if lid is None:
+                return None
+            base = self.closure.base
+            if lid in base:
+                return Status.YES
+            return Status.NO if self.gp.comp[lid] in base else None
+        pi = self._pi or {}
+        values = lit.values()
+        if values in pi.get((lit.predicate, lit.arity, lit.negated), ()):
+            return Status.YES
+        if values in pi.get((lit.predicate, lit.arity, not lit.negated), ()):
+            return Status.NO
+        return None
 
     @property
     def symmetry(self) -> Symmetry:

@@ -180,3 +180,16 @@ def test_status_tries_a_bounded_number_of_symmetry_sources(monkeypatch):
     # a query of another shape (two equal arguments) is never compared with these
     before = len(tried)
     assert r.status("s(c1, c1)") is Status.YES and len(tried) == before
+
+
+@pytest.mark.parametrize("grounding", ["full", "demand"])
+def test_what_pi_derives_is_answered_from_its_consequences(grounding):
+    # Π derives bird(opus) (penguin(opus) and the strict rule): YES, ~bird(opus) NO, read off Π's
+    # consequences in O(1) — the same statuses a search gives (the empty argument has no counter-argument)
+    r = Reasoner(Program.from_text(BIRDS), grounding=grounding)
+    searched = Reasoner(Program.from_text(BIRDS), grounding=grounding)
+    for q in ("bird(opus)", "~bird(opus)", "penguin(opus)", "bird(tweety)"):
+        assert r.status(q) == searched.query(q).status
+    # ~bird(opus) is read off its complement's status (asked just before): three from Π's consequences
+    assert r.strict_statuses == 3
+    assert r.status("flies(tweety)") is Status.YES and r.strict_statuses == 3  # defeasible: searched
