@@ -8,6 +8,7 @@ The grammar is package data (``grammar.lark``).  `parse_statements` turns one te
 from __future__ import annotations
 
 import functools
+import os
 import threading
 from dataclasses import dataclass
 from importlib import resources
@@ -73,17 +74,42 @@ _LOCK = threading.Lock()
 
 @functools.cache
 def _parser() -> tuple[Lark, "_Build"]:
-    """The LALR parser, with the transformer applied inline (no parse tree is built)."""
+    """The LALR parser, with the transformer applied inline (no parse tree is built).
+
+    Building the LALR tables costs about 0.1 s, a third of a small query's whole run; lark caches them
+    (``cache=``) in a file of the user's own cache directory (made private, never the shared temporary
+    directory: the cache is a pickle), named by the grammar's hash and lark's version, so that an
+    edited grammar or another lark never reads a stale table.  ``DELP_NO_PARSER_CACHE=1`` turns it off; any
+    failure to read or write the cache falls back to building the tables."""
     grammar = resources.files("delp").joinpath("grammar.lark").read_text(encoding="utf-8")
     build = _Build("<string>")
-    lark = Lark(
-        grammar,
-        parser="lalr",
-        start=["start", "query"],
-        maybe_placeholders=False,
-        transformer=build,
-    )
-    return lark, build
+    options = dict(parser="lalr", start=["start", "query"], maybe_placeholders=False, transformer=build)
+    cache = _cache_file(grammar)
+    if cache is not None:
+        try:
+            return Lark(grammar, cache=cache, **options), build
+        except Exception:  # an unreadable, unwritable or corrupt cache: build the tables
+            pass
+    return Lark(grammar, **options), build
+
+
+def _cache_file(grammar: str) -> str | None:
+    if os.environ.get("DELP_NO_PARSER_CACHE"):
+        return None
+    try:
+        import hashlib
+
+        import lark as lark_module
+        import platformdirs
+
+        folder = platformdirs.user_cache_path("delp", appauthor=False)
+        folder.mkdir(parents=True, exist_ok=True, mode=0o700)
+        if folder.stat().st_uid != os.getuid() or folder.stat().st_mode & 0o022:
+            return None  # not the user's own, or writable by others: do not read a pickle from it
+        digest = hashlib.sha256(grammar.encode("utf-8")).hexdigest()[:20]
+        return str(folder / f"parser-{lark_module.__version__}-{digest}.lark")
+    except Exception:
+        return None
 
 
 class _Build(Transformer):
