@@ -74,8 +74,10 @@ def serve(files, host, port, workers, criterion, grounding, max_body_bytes, max_
         fail(e)
         return
     # SIGTERM stops the server as Ctrl-C does: uvicorn finishes the requests under way, then gives the
-    # signal back to this handler, and the command ends with exit 0
+    # signal back to these handlers; the command ends with exit 0 after SIGTERM (a service manager's
+    # stop) and 130 after Ctrl-C (SIGINT), as every delp command does
     signal.signal(signal.SIGTERM, _stop)
+    signal.signal(signal.SIGINT, _stop)
     try:
         if workers == 1:
             app = server.create_app(engine=engine)
@@ -91,7 +93,13 @@ def serve(files, host, port, workers, criterion, grounding, max_body_bytes, max_
         if e.code not in (0, None):  # uvicorn could not start (the port is taken, ...): it logged why
             click.echo(f"error: the server could not start on {host}:{port} (see the message above)", err=True)
             sys.exit(1)
+    if _stopped_by == [signal.SIGINT]:
+        sys.exit(130)
+
+
+_stopped_by: list[int] = []
 
 
 def _stop(signum, frame) -> None:
+    _stopped_by[:] = [signum]
     raise KeyboardInterrupt

@@ -324,6 +324,13 @@ def test_a_real_server_answers_refuses_and_stops_on_sigterm():
     assert "Traceback" not in err
 
 
+def test_ctrl_c_stops_the_server_with_130_as_every_command():
+    s = Served(RULES)
+    code = s.stop(signal.SIGINT)
+    _out, err = s.proc.communicate()
+    assert code == 130 and "Traceback" not in err  # SIGTERM (a service manager's stop) gives 0: above
+
+
 def test_workers_are_processes_and_ctrl_c_stops_them():
     s = Served(RULES, "--workers", "2")
     try:
