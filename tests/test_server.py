@@ -41,7 +41,7 @@ CONTEXT = [{"op": "+", "clauses": PERCEPTION}]
 
 @pytest.fixture(scope="module")
 def client():
-    app = create_app(ServerConfig(files=(RULES,), max_body_bytes=8192, max_queries=5))
+    app = create_app(ServerConfig(files=(RULES,), max_body_bytes=4096, max_queries=5))
     with TestClient(app, raise_server_exceptions=False) as c:
         yield c
 
@@ -111,7 +111,7 @@ def test_without_a_context_there_is_no_context_object(client):
         json.dumps({"queries": ["choose(box1)"], "extra": 1}).encode(),
         "{\"queries\": [\"\udcff\"]}".encode("utf-8", "surrogatepass"),  # not UTF-8
         b'{"queries": ["\\udcff"]}',  # valid JSON, but not text
-        b"[" * 3_000 + b"]" * 3_000,  # nested deeper than the JSON decoder recurses (within the body limit)
+        b"[" * 2_000 + b"]" * 2_000,  # nested deeper than the JSON decoder recurses (within the body limit)
     ],
 )
 def test_a_malformed_body_is_400(client, body):
