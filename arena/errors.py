@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 from delp.errors import DelpError
 
 
@@ -47,3 +49,22 @@ class ArenaInputError(ArenaError):
 
     def with_source(self, source: str) -> "ArenaError":
         return ArenaInputError(self.message, self.field, source, self.hint)
+
+
+class StudyInterrupted(DelpError):
+    """Ctrl-C during a study (`delp.arena.study`): how many of its runs had finished, and where they are
+    recorded if a checkpoint was given.  Exit code 130, as for a process ended by SIGINT."""
+
+    exit_code = 130
+
+    def __init__(self, done: int, total: int, checkpoint: str | os.PathLike | None = None) -> None:
+        self.done = done
+        self.total = total
+        self.checkpoint = checkpoint
+        msg = f"interrupted: {done} of {total} runs finished"
+        if checkpoint is not None:
+            msg += f" (recorded in {checkpoint}: the same command resumes the study)"
+        super().__init__(msg)
+
+    def __reduce__(self):
+        return (type(self), (self.done, self.total, self.checkpoint))

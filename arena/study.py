@@ -25,15 +25,22 @@ conflicts (a decision for a box another robot is already heading for):
 
 from __future__ import annotations
 
+import contextlib
+import hashlib
+import json
 import math
+import os
 import statistics
 import time
 from dataclasses import asdict, dataclass, field
+from pathlib import Path
 from typing import Callable, Iterable, Sequence
 from xml.sax.saxutils import escape
 
-from .decide import Decider, DelpEngine, InconsistentProgram, Policy, find_rules_dir
-from .errors import ArenaError
+from .checkpoint import Checkpoint
+from .decide import (FALLBACKS, MODELLING_FILE, RULES_FILE, Decider, DelpEngine, InconsistentProgram, Policy,
+                     find_rules_dir)
+from .errors import ArenaError, StudyInterrupted
 from .scenario import random_scenario
 from .simulate import SimConfig, run
 
@@ -88,6 +95,10 @@ class RunSummary:
     notes: tuple[str, ...] = ()
     reasoning_seconds: float = 0.0  # wall clock: not deterministic
     wall_seconds: float = 0.0  # wall clock: not deterministic
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "RunSummary":
+        return cls(**{**d, "notes": tuple(d.get("notes", ()))})
 
     def to_dict(self, timing: bool = True) -> dict:
         d = asdict(self)
@@ -254,7 +265,7 @@ class StudyResult:
     @classmethod
     def from_dict(cls, d: dict) -> "StudyResult":
         """The inverse of :meth:`to_dict` (statistics are recomputed from the runs)."""
-        runs = [RunSummary(**{**r, "notes": tuple(r.get("notes", ()))}) for r in d["runs"]]
+        runs = [RunSummary.from_dict(r) for r in d["runs"]]
         return cls(tuple(d["seeds"]), tuple(d["robot_counts"]), tuple(d["levels"]), d["boxes"], d["max_steps"],
                    d["max_tree_nodes"], d["policy"], runs)
 
@@ -263,6 +274,54 @@ class StudyResult:
 
     def svg(self, title: str | None = None) -> str:
         return _svg(self, title)
+
+
+@dataclass
+class StudyGrid:
+    """Studies of the same seeds, robot counts and levels for every box count × fallback (a study grid).
+
+    ``cells`` holds one :class:`StudyResult` per (box count, fallback), box counts first.  With a single
+    cell, `to_dict`, `markdown` and `svg` are that study's own (the output of a one-value study is the
+    same as before grids existed)."""
+
+    cells: list[StudyResult]
+    boxes: tuple[int, ...]
+    fallbacks: tuple[str, ...]  # fallback_name() of each cell's policy, in the order of the cells
+
+    def cell(self, boxes: int, fallback: str) -> StudyResult:
+        return self.cells[self.boxes.index(boxes) * len(self.fallbacks) + self.fallbacks.index(fallback)]
+
+    def labelled(self) -> list[tuple[int, str, StudyResult]]:
+        return [(b, fb, self.cell(b, fb)) for b in self.boxes for fb in self.fallbacks]
+
+    @property
+    def runs(self) -> list[RunSummary]:
+        return [r for c in self.cells for r in c.runs]
+
+    def to_dict(self, timing: bool = True) -> dict:
+        if len(self.cells) == 1:
+            return self.cells[0].to_dict(timing)
+        return {"grid": {"boxes": list(self.boxes), "fallback": list(self.fallbacks)},
+                "studies": [{"boxes": b, "fallback": fb, **c.to_dict(timing)} for b, fb, c in self.labelled()]}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "StudyGrid":
+        if "grid" not in d:
+            res = StudyResult.from_dict(d)
+            names = [n for n, fb in FALLBACKS.items() if Policy(fallback=fb).describe() == res.policy]
+            return cls([res], (res.boxes,), (names[0] if names else res.policy,))
+        cells = [StudyResult.from_dict(c) for c in d["studies"]]
+        return cls(cells, tuple(d["grid"]["boxes"]), tuple(d["grid"]["fallback"]))
+
+    def markdown(self, timing: bool = True, command: str | None = None, svg_link: str | None = None) -> str:
+        if len(self.cells) == 1:
+            return self.cells[0].markdown(timing, command, svg_link)
+        return _grid_markdown(self, timing, command, svg_link)
+
+    def svg(self, title: str | None = None) -> str:
+        if len(self.cells) == 1:
+            return self.cells[0].svg(title)
+        return _grid_svg(self, title)
 
 
 def _round(v: float | None, nd: int = 6) -> float | None:
@@ -290,66 +349,308 @@ def robot_counts(spec) -> tuple[int, ...]:
     return tuple(out)
 
 
+def fallback_name(policy: Policy) -> str:
+    """``any``, ``undecided`` or ``idle`` for a policy that differs from the default in its fallback only
+    (what ``--fallback`` sets); its description otherwise."""
+    for name, fb in FALLBACKS.items():
+        if policy == Policy(fallback=fb):
+            return name
+    return policy.describe()
+
+
+RunKey = tuple[int, str, int, int]  # (boxes, policy description, seed, level): a run of a study grid
+
+
+class _Interrupts:
+    """Ctrl-C held back while a finished run is recorded, then raised: recorded and counted go together."""
+
+    def __init__(self) -> None:
+        self.depth = 0
+        self.pending = False
+
+    def handler(self, signum, frame) -> None:
+        if self.depth:
+            self.pending = True
+        else:
+            raise KeyboardInterrupt
+
+    def __enter__(self) -> None:
+        self.depth += 1
+
+    def __exit__(self, *exc) -> None:
+        self.depth -= 1
+        if not self.depth and self.pending:
+            self.pending = False
+            raise KeyboardInterrupt
+
+
+_INTERRUPTS = _Interrupts()
+
+
+@contextlib.contextmanager
+def _interrupts_held_while_recording():
+    """For the study: SIGINT goes through `_INTERRUPTS` (in the main thread; elsewhere no signal comes)."""
+    import signal
+    import threading
+
+    if (threading.current_thread() is not threading.main_thread()
+            or signal.getsignal(signal.SIGINT) is not signal.default_int_handler):
+        yield  # another thread, or a caller with its own Ctrl-C handling: left alone
+        return
+    signal.signal(signal.SIGINT, _INTERRUPTS.handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
+class _Collector:
+    """Gathers the finished runs of a study, by key, whatever the order they finish in.
+
+    A run reported twice (a task Dask ran again after its worker died) counts once; each new run is
+    recorded in the checkpoint as it comes, then counted (``on_progress(done, total)``); ``on_run`` sees
+    the runs in the study's own order (held back until the runs before them are in)."""
+
+    def __init__(self, order: list[RunKey], on_run, on_progress, checkpoint: Checkpoint | None) -> None:
+        self.order = order
+        self.wanted = set(order)
+        self.results: dict[RunKey, RunSummary] = {}
+        self.on_run = on_run
+        self.on_progress = on_progress
+        self.checkpoint = checkpoint
+        self._next = 0
+
+    def resume(self, key: RunKey, summary: RunSummary) -> None:
+        """A run read back from the checkpoint (not recorded again)."""
+        if key in self.wanted and key not in self.results:
+            self.results[key] = summary
+
+    def start(self) -> None:
+        if self.on_progress is not None:
+            self.on_progress(len(self.results), len(self.order))
+        self._emit()
+
+    def add(self, key: RunKey, summary: RunSummary) -> None:
+        if key not in self.wanted:
+            raise AssertionError(f"not a run of this study: {key!r}")
+        if key in self.results:
+            return
+        with _INTERRUPTS:  # a run in the checkpoint is a run counted, and the other way round
+            if self.checkpoint is not None:
+                self.checkpoint.append(key, summary.to_dict())
+            self.results[key] = summary
+        if self.on_progress is not None:
+            self.on_progress(len(self.results), len(self.order))
+        self._emit()
+
+    def _emit(self) -> None:
+        while self._next < len(self.order) and self.order[self._next] in self.results:
+            summary = self.results[self.order[self._next]]
+            self._next += 1
+            if self.on_run is not None:
+                self.on_run(summary, self._next, len(self.order))
+
+
 def study(
     seeds: Iterable[int],
     robots_range=(2, 3, 4),
     levels: Sequence[int] = (0, 1, 2),
     boxes: int = 10,
     *,
-    max_steps: int = 20000,
-    max_tree_nodes: int = 50_000,
     policy: Policy = Policy(),
-    criterion: str = "specificity",
-    rules_dir: str | None = None,
-    engine_factory: Callable[[], object] | None = None,
-    on_run: Callable[[RunSummary, int, int], None] | None = None,
-    jobs: int = 1,
+    **kw,
 ) -> StudyResult:
     """Run the random arena of every seed at every level; see the module docstring.
 
     ``robots_range`` is anything :func:`robot_counts` accepts (e.g. ``"2-4"``, ``(2, 3, 4)``, ``range(2, 5)``).
-    ``engine_factory`` builds a fresh engine per run (default: the DeLP engine on the paper's rules);
-    ``on_run(summary, done, total)`` is called after each run (progress), in the order of the runs.
-    ``jobs`` > 1 spreads the runs over that many worker processes (the default engine only); each run is
-    independent and deterministic, so the result is the same but for its wall-clock fields.
+    The other keywords are those of :func:`study_grid`.
+    """
+    return study_grid(seeds, robots_range, levels, (boxes,), (policy,), **kw).cells[0]
+
+
+def study_grid(
+    seeds: Iterable[int],
+    robots_range=(2, 3, 4),
+    levels: Sequence[int] = (0, 1, 2),
+    boxes: Sequence[int] | int = (10,),
+    policies: Sequence[Policy] | Policy = (Policy(),),
+    *,
+    max_steps: int = 20000,
+    max_tree_nodes: int = 50_000,
+    criterion: str = "specificity",
+    rules_dir: str | None = None,
+    engine_factory: Callable[[], object] | None = None,
+    on_run: Callable[[RunSummary, int, int], None] | None = None,
+    on_progress: Callable[[int, int], None] | None = None,
+    jobs: int = 1,
+    scheduler: str | None = None,
+    checkpoint: str | os.PathLike | None = None,
+    on_checkpoint: Callable[[Checkpoint], None] | None = None,
+) -> "StudyGrid":
+    """A study for every box count in ``boxes`` and every policy in ``policies`` (the same seeds, robot
+    counts and levels in each): a :class:`StudyGrid`, whose cells are :class:`StudyResult`\\ s.
+
+    ``engine_factory`` builds a fresh engine per run (default: the DeLP engine on the paper's rules).
+    ``on_run(summary, done, total)`` is called after each run, in the order of the runs (boxes, policy,
+    seed, level); ``on_progress(done, total)`` as each run finishes, in whatever order they finish (and
+    once before the first, with the runs read back from the checkpoint).
+    ``jobs`` > 1 spreads the runs over that many local worker processes; ``scheduler`` (``tcp://HOST:PORT``)
+    submits each run as a task to that Dask cluster (`delp.arena.cluster`; needs ``distributed``).  Both
+    need the default engine.  Each run is independent and deterministic, so the result is the same however
+    the runs are spread, but for its wall-clock fields.
+    ``checkpoint``: a file every finished run is appended to as it finishes (`delp.arena.checkpoint`); the
+    runs it holds already are not run again (``on_checkpoint(checkpoint)`` is called once it is read).
+    Ctrl-C raises :class:`StudyInterrupted`.
     """
     seeds = tuple(seeds)
     counts = robot_counts(robots_range)
     levels = tuple(levels)
+    box_counts = (boxes,) if isinstance(boxes, int) else tuple(boxes)
+    pols = (policies,) if isinstance(policies, Policy) else tuple(policies)
     if not levels or any(lv < 0 for lv in levels) or len(set(levels)) != len(levels):
         raise ArenaError(f"need distinct levels >= 0, got {levels!r}", "--levels")
+    if not box_counts or any(b < 0 for b in box_counts) or len(set(box_counts)) != len(box_counts):
+        raise ArenaError(f"need distinct box counts >= 0, got {box_counts!r}", "--boxes")
+    if not pols or len({p.describe() for p in pols}) != len(pols):
+        raise ArenaError("need distinct fallbacks (policies)", "--fallback")
     if len(set(seeds)) != len(seeds):
         raise ArenaError("seeds must be distinct", "--seed0")
     if jobs < 1:
         raise ArenaError(f"need at least one job, got {jobs}", "--jobs")
-    if jobs > 1 and engine_factory is not None:
-        raise ArenaError("worker processes use the default engine: leave engine_factory out with jobs > 1", "--jobs")
+    if jobs > 1 and scheduler is not None:
+        raise ArenaError("give either --jobs (local worker processes) or --scheduler (a Dask cluster), not both",
+                         "--jobs")
+    if (jobs > 1 or scheduler is not None) and engine_factory is not None:
+        what = "--scheduler" if scheduler is not None else "--jobs"
+        raise ArenaError(f"worker processes use the default engine: leave engine_factory out with {what}", what)
     rdir = find_rules_dir(rules_dir, need_modelling=any(lv > 0 for lv in levels)) if engine_factory is None else None
-    result = StudyResult(seeds, counts, levels, boxes, max_steps, max_tree_nodes, policy.describe())
-    tasks = [(seed, result.robots_of(seed), level, boxes, max_steps, max_tree_nodes, policy, criterion, rules_dir,
-              None if rdir is None else str(rdir)) for seed in seeds for level in levels]
-    if jobs == 1:
-        summaries: Iterable[RunSummary] = (_run_one(*t, engine_factory=engine_factory) for t in tasks)
-        return _collect(result, summaries, on_run, len(tasks))
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
-
-    if rdir is not None:  # read the rules once here: a bad rules file is reported as it is, before any worker starts
-        from .decide import DelpEngine
-
+    cells = [StudyResult(seeds, counts, levels, b, max_steps, max_tree_nodes, p.describe()) for b in box_counts for p in pols]
+    grid = StudyGrid(cells, box_counts, tuple(fallback_name(p) for p in pols))
+    tasks: list[tuple[RunKey, tuple]] = [
+        ((b, p.describe(), seed, level),
+         (seed, cells[0].robots_of(seed), level, b, max_steps, max_tree_nodes, p, criterion, rules_dir,
+          None if rdir is None else str(rdir)))
+        for b in box_counts for p in pols for seed in seeds for level in levels
+    ]
+    rules: dict[str, str] | None = None
+    if rdir is not None and (jobs > 1 or scheduler is not None or checkpoint is not None):
+        # read the rules once here: a bad rules file is reported as it is, before any worker starts
         DelpEngine(rdir, criterion=criterion, max_tree_nodes=max_tree_nodes)
+        rules = _rules_texts(rdir)
+    params = {
+        "seeds": list(seeds), "robot_counts": list(counts), "levels": list(levels), "boxes": list(box_counts),
+        "policies": [p.describe() for p in pols], "max_steps": max_steps, "max_tree_nodes": max_tree_nodes,
+        "criterion": criterion, "rules": "custom engine" if rules is None else _rules_digest(rules),
+    }
+    on_cluster: Callable[..., None] | None = None
+    if scheduler is not None:
+        try:
+            from .cluster import run_on_cluster as on_cluster  # imports distributed: only when asked for
+        except ImportError as e:
+            raise ArenaError(f"a Dask cluster needs the 'distributed' package ({e}); install delp[dask] "
+                             "(pip install 'delp[dask]')", "--scheduler") from None
+    ckpt = Checkpoint(checkpoint, params) if checkpoint is not None else None
+    if ckpt is not None and on_checkpoint is not None:
+        on_checkpoint(ckpt)
+    try:
+        collector = _Collector([k for k, _ in tasks], on_run, on_progress, ckpt)
+        if ckpt is not None:
+            for key, d in ckpt.done.items():
+                collector.resume(key, RunSummary.from_dict(d))
+        todo = [(k, a) for k, a in tasks if k not in collector.results]
+        try:
+            with _interrupts_held_while_recording():
+                collector.start()
+                if not todo:
+                    pass
+                elif on_cluster is not None:
+                    digest = hashlib.sha256(json.dumps(params, sort_keys=True).encode()).hexdigest()[:16]
+                    on_cluster(scheduler, todo, rules, collector.add, prefix=f"delp-arena-run-{digest}")
+                elif jobs == 1:
+                    for key, args in todo:
+                        collector.add(key, _run_one(*args, engine_factory=engine_factory))
+                else:
+                    _run_pool(todo, jobs, collector.add)
+        except KeyboardInterrupt:
+            raise StudyInterrupted(len(collector.results), len(tasks), checkpoint) from None
+    finally:
+        if ckpt is not None:
+            ckpt.close()
+    by_cell = {(c.boxes, c.policy): c for c in cells}
+    for key, _ in tasks:
+        by_cell[(key[0], key[1])].runs.append(collector.results[key])
+    return grid
+
+
+def _rules_texts(rdir: str | os.PathLike) -> dict[str, str]:
+    """The rules files of ``rdir`` (already read by the engine once, so they are readable UTF-8 text)."""
+    out = {}
+    for name in (RULES_FILE, MODELLING_FILE):
+        p = Path(rdir) / name
+        if p.is_file():
+            out[name] = p.read_text(encoding="utf-8")
+    return out
+
+
+def _rules_digest(rules: dict[str, str]) -> str:
+    h = hashlib.sha256()
+    for name in sorted(rules):
+        h.update(name.encode() + b"\0" + rules[name].encode("utf-8") + b"\0")
+    return "sha256:" + h.hexdigest()
+
+
+_SHIPPED_RULES: dict[str, str] = {}
+
+
+def _rules_dir_for(rules: dict[str, str]) -> str:
+    """On a worker: a directory holding ``rules`` (written once per worker process, removed at its exit)."""
+    digest = _rules_digest(rules)
+    d = _SHIPPED_RULES.get(digest)
+    if d is None or not os.path.isdir(d):
+        import atexit
+        import shutil
+        import tempfile
+
+        d = tempfile.mkdtemp(prefix="delp-rules-")
+        for name, text in rules.items():
+            Path(d, name).write_text(text, encoding="utf-8")
+        atexit.register(shutil.rmtree, d, True)
+        _SHIPPED_RULES[digest] = d
+    return d
+
+
+def _run_shipped(args: tuple, rules: dict[str, str] | None) -> RunSummary:
+    """`_run_one` on a worker of a cluster, with the rules sent along (the worker may be another machine)."""
+    if rules is not None:
+        args = args[:-1] + (_rules_dir_for(rules),)
+    return _run_one(*args)
+
+
+def _ignore_sigint() -> None:
+    """In a local worker process: Ctrl-C is the study's to handle (it stops the workers itself)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _run_pool(todo: list[tuple[RunKey, tuple]], jobs: int, add: Callable[[RunKey, RunSummary], None]) -> None:
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
 
     # "spawn": workers start from a fresh interpreter (no state of the caller's is forked into them)
-    with ProcessPoolExecutor(max_workers=min(jobs, len(tasks)) or 1, mp_context=multiprocessing.get_context("spawn")) as pool:
-        return _collect(result, pool.map(_run_task, tasks), on_run, len(tasks))
-
-
-def _collect(result: StudyResult, summaries: Iterable[RunSummary], on_run, total: int) -> StudyResult:
-    for summary in summaries:
-        result.runs.append(summary)
-        if on_run is not None:
-            on_run(summary, len(result.runs), total)
-    return result
+    pool = ProcessPoolExecutor(max_workers=min(jobs, len(todo)), mp_context=multiprocessing.get_context("spawn"),
+                               initializer=_ignore_sigint)
+    try:
+        futures = {pool.submit(_run_task, args): key for key, args in todo}
+        for fut in as_completed(futures):
+            add(futures[fut], fut.result())
+    except BaseException:
+        # Ctrl-C, or a run that failed: stop the other runs now rather than when they finish
+        for p in list(getattr(pool, "_processes", {}).values()):
+            p.terminate()
+        pool.shutdown(wait=True, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
 
 
 def _run_task(task: tuple) -> RunSummary:
@@ -358,7 +659,7 @@ def _run_task(task: tuple) -> RunSummary:
 
 
 def _run_one(seed: int, robots: int, level: int, boxes: int, max_steps: int, max_tree_nodes: int, policy: Policy,
-             criterion: str, rules_dir: str | None, rdir: str | None, engine_factory=None) -> RunSummary:
+             criterion: str, rules_dir: str | None, rdir: str | None, *, engine_factory=None) -> RunSummary:
     """One run of the study: the random arena of ``seed`` with ``robots`` robots, every robot at ``level``."""
     sc = random_scenario(boxes, robots, seed)
     if engine_factory is not None:
@@ -597,5 +898,76 @@ def _svg(res: StudyResult, title: str | None) -> str:
     out.append(_text(20, H - 14, f"seeds {res.seeds[0]}–{res.seeds[-1]}; step bound {res.max_steps}; engine budget "
                      f"{res.max_tree_nodes} nodes/query; conflict = a decision for a box another robot is already heading for",
                      10, fill="#444"))
+    out.append("</svg>")
+    return "\n".join(out) + "\n"
+
+
+# --- a study grid: the summary table, then every study's own tables; the pictures side by side -------
+def _grid_markdown(grid: StudyGrid, timing: bool, command: str | None, svg_link: str | None) -> str:
+    first = grid.cells[0]
+    n = len(first.seeds)
+    per = ", ".join(map(str, first.robot_counts))
+    lines = [
+        f"A study grid: {len(grid.boxes)} box count{'s' if len(grid.boxes) > 1 else ''} "
+        f"({', '.join(map(str, grid.boxes))}) × {len(grid.fallbacks)} fallback{'s' if len(grid.fallbacks) > 1 else ''} "
+        f"({', '.join(grid.fallbacks)}), {len(grid.cells)} studies of the same {n} seeds "
+        f"({first.seeds[0]}–{first.seeds[-1]}; {per} robots), each arena run at "
+        f"level{'s' if len(first.levels) > 1 else ''} {', '.join(map(str, first.levels))} (every robot at that level); "
+        f"step bound {first.max_steps}, engine budget {first.max_tree_nodes} tree nodes per query.",
+        "",
+    ]
+    if command:
+        lines += ["```", command, "```", ""]
+    if svg_link:
+        lines += [f"![{escape(svg_link)}]({svg_link})", ""]
+    lines += ["Every study, by level (times: simulated seconds over the arenas of that study completed at every "
+              "level, n):", ""]
+    head = ["boxes", "fallback", "level", "complete", "stalled (store full)", "step bound", "median time (n)",
+            "mean time", "conflicts / run", "first-round / run", "decisions / run", "budget-exceeded queries (runs)",
+            "Π contradictory (runs)"]
+    if timing:
+        head += ["mean reasoning s *(wall clock)*"]
+    lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for b, fb, c in grid.labelled():
+        for lv in c.levels:
+            s = c.level_stats(lv, None, timing)
+            runs = s["runs"] or 1
+            row = [str(b), fb, str(lv), f"{s['complete']}/{s['runs']}", f"{s['stalled']} ({s['stalled_store_full']})",
+                   str(s["step_bound"]), _fmt(s["median_time"]) + f" (n={s['common_complete']})", _fmt(s["mean_time"]),
+                   _fmt(s["mean_conflicts"], 2), _fmt(s["first_round_conflicts"] / runs, 2),
+                   _fmt(s["mean_decisions"], 1), f"{s['budget_queries']} ({s['runs_with_budget']})",
+                   f"{s['contradictory_programs']} ({s['runs_with_contradictory']})"]
+            if timing:
+                row.append(_fmt(s["mean_reasoning_seconds"], 2))
+            lines.append("| " + " | ".join(row) + " |")
+    lines.append("")
+    for b, fb, c in grid.labelled():
+        lines += [f"### {b} boxes, fallback {fb}", "", c.markdown(timing)]
+    return "\n".join(lines)
+
+
+def _grid_svg(grid: StudyGrid, title: str | None) -> str:
+    """Every study's picture (`_svg`), one row per box count, one column per fallback."""
+    W, H, top = 950.0, 720.0, 40.0
+    cols, rows = len(grid.fallbacks), len(grid.boxes)
+    tw, th = W * cols, top + H * rows
+    first = grid.cells[0]
+    title = title or (f"Modelling the other robots: a study grid of {len(first.seeds)} random arenas, boxes "
+                      f"{', '.join(map(str, grid.boxes))} × fallback {', '.join(grid.fallbacks)}, "
+                      f"levels {', '.join(map(str, first.levels))} (paired)")
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{_f(tw)}" height="{_f(th)}" viewBox="0 0 {_f(tw)} {_f(th)}">',
+           f"<title>{escape(title)}</title>",
+           f'<rect x="0" y="0" width="{_f(tw)}" height="{_f(th)}" fill="white"/>',
+           _text(20, 26, title, 16, weight="bold")]
+    for i, b in enumerate(grid.boxes):
+        for j, fb in enumerate(grid.fallbacks):
+            c = grid.cell(b, fb)
+            n = len(c.arenas())
+            sub = c.svg(f"{b} boxes, fallback {fb}: {n} arenas, "
+                        f"{'–'.join(map(str, (c.robot_counts[0], c.robot_counts[-1])))} robots, "
+                        f"levels {', '.join(map(str, c.levels))}").splitlines()
+            # the study's own picture, nested: its outer <svg> placed at its cell of the grid
+            sub[0] = f'<svg x="{_f(j * W)}" y="{_f(top + i * H)}" width="{_f(W)}" height="{_f(H)}" viewBox="0 0 {_f(W)} {_f(H)}">'
+            out += sub
     out.append("</svg>")
     return "\n".join(out) + "\n"
