@@ -15,7 +15,10 @@ from typing import NoReturn
 
 import click
 from rich.console import Console
+from rich.progress import (BarColumn, MofNCompleteColumn, Progress, ProgressColumn, TaskID, TextColumn,
+                           TimeElapsedColumn, TimeRemainingColumn)
 from rich.table import Table
+from rich.text import Text
 
 from .errors import ArenaError
 from .perception import Thresholds, perceive
@@ -464,13 +467,14 @@ def _summary(result, timing: bool = True) -> None:
 @click.option("--robots", "robots_spec", default="2-4", show_default=True,
               help="Robot counts, e.g. 2-4 or 2,4; the arena of seed s has the (s mod K)-th count.")
 @click.option("--levels", "levels_spec", default="0,1,2", show_default=True, help="Modelling levels to compare (every robot at that level).")
-@click.option("--boxes", type=click.IntRange(0), default=10, show_default=True, help="Boxes per arena.")
+@click.option("--boxes", "boxes_spec", default="10", show_default=True,
+              help="Boxes per arena; several (e.g. 6,10) make a study grid: the same seeds with each count.")
 @click.option("--seed0", type=int, default=0, show_default=True, help="First seed.")
 @click.option("--max-steps", type=click.IntRange(0), default=20000, show_default=True, help="Step bound per run (0.1 s per step).")
 @click.option("--max-tree-nodes", type=click.IntRange(1), default=50_000, show_default=True,
               help="Engine budget per query; an exhausted query counts as BUDGET (not warranted).")
-@click.option("--fallback", type=click.Choice(["any", "undecided", "idle"]), default="any", show_default=True,
-              help="No box warranted: see `delp simulate --help`.")
+@click.option("--fallback", "fallback_spec", default="any", show_default=True, metavar="any|undecided|idle[,...]",
+              help="No box warranted: see `delp simulate --help`; several (e.g. any,idle) make a study grid.")
 @click.option("--rules", "rules_dir", type=click.Path(file_okay=False), default=None,
               help="Directory with rules.delp and modelling.delp (default: the repository's programs/paper).")
 @click.option("--svg", "svg_file", type=click.Path(dir_okay=False), default=None, help="Write the picture (SVG).")
@@ -479,47 +483,72 @@ def _summary(result, timing: bool = True) -> None:
 @click.option("--no-timing", is_flag=True, help="Leave wall-clock times out (output then depends only on the inputs).")
 @click.option("--jobs", "-j", type=click.IntRange(1), default=1, show_default=True,
               help="Worker processes for the runs (the results are the same; the runs are independent).")
-@click.option("--quiet", "-q", is_flag=True, help="No progress lines on stderr.")
+@click.option("--scheduler", default=None, metavar="tcp://HOST:PORT",
+              help="Run each run as a task on this Dask cluster (needs delp[dask]; the results are the same).")
+@click.option("--checkpoint", "checkpoint_file", type=click.Path(dir_okay=False), default=None,
+              help="Append every finished run to FILE (JSON lines); run the same command again to resume.")
+@click.option("--quiet", "-q", is_flag=True, help="No progress bar (there is none when stderr is not a terminal).")
 @click.option("--force", is_flag=True, help="Overwrite existing output files.")
 @_errors
-def study_cmd(arenas, robots_spec, levels_spec, boxes, seed0, max_steps, max_tree_nodes, fallback, rules_dir, svg_file,
-              md_file, as_json, no_timing, jobs, quiet, force):
+def study_cmd(arenas, robots_spec, levels_spec, boxes_spec, seed0, max_steps, max_tree_nodes, fallback_spec, rules_dir,
+              svg_file, md_file, as_json, no_timing, jobs, scheduler, checkpoint_file, quiet, force):
     """Run the same seeded random arenas at several modelling levels and compare them (paired).
 
     \b
       delp arena study --arenas 100 --robots 2-4 --levels 0,1,2 --boxes 10 --svg study.svg --markdown study.md
+      delp arena study --arenas 100 --boxes 6,10 --fallback any,idle --checkpoint study.jsonl
+      delp arena study --arenas 100 --scheduler tcp://scheduler:8786 --checkpoint study.jsonl
     """
     from .decide import FALLBACKS, Policy
-    from .study import robot_counts, study
+    from .study import robot_counts, study_grid
 
     counts = robot_counts(robots_spec)
     try:
         levels = tuple(int(v) for v in levels_spec.split(",") if v.strip())
     except ValueError:
         raise ArenaError(f"expected levels like 0,1,2, got {levels_spec!r}", "--levels") from None
+    try:
+        box_counts = tuple(sorted(int(v) for v in boxes_spec.split(",") if v.strip()))  # the grid's rows, ascending
+    except ValueError:
+        raise ArenaError(f"expected box counts like 10 or 6,10, got {boxes_spec!r}", "--boxes") from None
+    fallbacks = tuple(v.strip() for v in fallback_spec.split(",") if v.strip())
+    for fb in fallbacks:
+        if fb not in FALLBACKS:
+            raise ArenaError(f"unknown fallback {fb!r} (one of: any, undecided, idle)", "--fallback")
+    if not fallbacks or len(set(fallbacks)) != len(fallbacks):
+        raise ArenaError(f"expected distinct fallbacks like any or any,idle, got {fallback_spec!r}", "--fallback")
+    if scheduler is not None and not scheduler.strip():
+        raise ArenaError("expected a scheduler address like tcp://HOST:PORT", "--scheduler")
     outputs = [(Path(p), what) for p, what in ((svg_file, "--svg"), (md_file, "--markdown")) if p]
     for path, what in outputs:
         _refuse(path, force, what)
     if len(outputs) == 2 and os.path.realpath(outputs[0][0]) == os.path.realpath(outputs[1][0]):
         raise ArenaError(f"--svg and --markdown are the same file ({svg_file}); the second would overwrite the first",
                          "--markdown")
-    policy = Policy(fallback=FALLBACKS[fallback])
+    if checkpoint_file:
+        _check_checkpoint(Path(checkpoint_file), outputs)
     seeds = range(seed0, seed0 + arenas)
+    err = Console(stderr=True, highlight=False)
 
-    def progress(s, done, total):
-        if not quiet:
-            click.echo(f"[{done}/{total}] seed {s.seed}, {s.robots} robots, level {s.level}: {s.outcome}, "
-                       f"{s.sim_time:.1f} s, {s.conflicts} conflicts, {s.decisions} decisions"
-                       + (f", {s.budget_queries} over budget" if s.budget_queries else "")
-                       + (f" ({s.wall_seconds:.1f} s wall)" if not no_timing else ""), err=True)
+    def resumed(ckpt) -> None:
+        if quiet:
+            return
+        if ckpt.dropped_torn_line:
+            click.echo(f"{ckpt.path}: the last line was cut short (a crash while it was written); that run is "
+                       "done again", err=True)
+        if ckpt.done:
+            click.echo(f"resuming: {len(ckpt.done)} finished runs read back from {ckpt.path}", err=True)
 
-    res = study(seeds, counts, levels, boxes, max_steps=max_steps, max_tree_nodes=max_tree_nodes, policy=policy,
-                rules_dir=rules_dir, on_run=progress, jobs=jobs)
+    with _StudyProgress(err, enabled=not quiet and err.is_terminal) as on_progress:
+        res = study_grid(seeds, counts, levels, box_counts, tuple(Policy(fallback=FALLBACKS[fb]) for fb in fallbacks),
+                         max_steps=max_steps, max_tree_nodes=max_tree_nodes, rules_dir=rules_dir,
+                         on_progress=on_progress, jobs=jobs, scheduler=scheduler, checkpoint=checkpoint_file,
+                         on_checkpoint=resumed)
     command = (f"delp arena study --arenas {arenas} --robots {robots_spec} --levels {','.join(map(str, levels))} "
-               f"--boxes {boxes} --seed0 {seed0}"
+               f"--boxes {','.join(map(str, box_counts))} --seed0 {seed0}"
                + (f" --max-steps {max_steps}" if max_steps != 20000 else "")
                + (f" --max-tree-nodes {max_tree_nodes}" if max_tree_nodes != 50_000 else "")
-               + (f" --fallback {fallback}" if fallback != "any" else ""))
+               + (f" --fallback {','.join(fallbacks)}" if fallbacks != ("any",) else ""))
     if svg_file:
         _write(Path(svg_file), res.svg(), "--svg")
     if md_file:
@@ -530,9 +559,72 @@ def study_cmd(arenas, robots_spec, levels_spec, boxes, seed0, max_steps, max_tre
     if as_json:
         click.echo(json.dumps(res.to_dict(timing=not no_timing), indent=2))
     else:
-        _study_table(res, timing=not no_timing)
+        for b, fb, cell in res.labelled():
+            if len(res.cells) > 1:
+                Console(highlight=False).print(f"\n[bold]{b} boxes, fallback {fb}[/bold]")
+            _study_table(cell, timing=not no_timing)
     for path, _ in outputs:
         click.echo(f"wrote {path}", err=True)
+
+
+def _check_checkpoint(path: Path, outputs: list[tuple[Path, str]]) -> None:
+    """A checkpoint may exist (it is how a study resumes) but must be a regular file, and not an output."""
+    try:
+        st: os.stat_result | None = path.stat()
+    except (FileNotFoundError, NotADirectoryError):
+        st = None
+    except OSError as e:
+        _cannot_write(path, e, "--checkpoint")
+    if st is not None:
+        if stat.S_ISDIR(st.st_mode):
+            raise ArenaError(f"{path} is a directory; give a file name", "--checkpoint")
+        if not stat.S_ISREG(st.st_mode):
+            raise ArenaError(f"{path} is {_kind(st.st_mode)}, not a regular file; not writing to it", "--checkpoint")
+    _check_parent(path, "--checkpoint")
+    for out, what in outputs:
+        if os.path.realpath(out) == os.path.realpath(path):
+            raise ArenaError(f"{what} and --checkpoint are the same file ({path})", "--checkpoint")
+
+
+class _StudyProgress:
+    """A rich progress bar of the finished runs on stderr (their rate and the time left), if ``enabled``;
+    the context value is the study's ``on_progress(done, total)``."""
+
+    def __init__(self, console: Console, enabled: bool) -> None:
+        self.console = console
+        self.enabled = enabled
+        self.progress: Progress | None = None
+        self.task: TaskID | None = None
+
+    def __enter__(self):
+        if not self.enabled:
+            return None
+        self.progress = Progress(TextColumn("study"), BarColumn(), MofNCompleteColumn(), TextColumn("runs"),
+                                 _RateColumn(), TimeElapsedColumn(), TextColumn("elapsed,"), TimeRemainingColumn(),
+                                 TextColumn("left"), console=self.console, speed_estimate_period=120)
+        self.progress.start()
+        return self.update
+
+    def update(self, done: int, total: int) -> None:
+        assert self.progress is not None
+        if self.task is None:  # the first call: the runs read back from a checkpoint count, but not in the rate
+            self.task = self.progress.add_task("study", total=total, completed=done)
+        else:
+            self.progress.update(self.task, completed=done)
+
+    def __exit__(self, *exc) -> None:
+        if self.progress is not None:
+            self.progress.stop()
+
+
+class _RateColumn(ProgressColumn):
+    """Finished runs per second or minute (rich's estimate over the last two minutes)."""
+
+    def render(self, task):
+        speed = task.finished_speed or task.speed
+        if speed is None:
+            return Text("– runs/min")
+        return Text(f"{speed:.1f} runs/s" if speed >= 1 else f"{speed * 60:.1f} runs/min")
 
 
 def _study_table(res, timing: bool = True) -> None:
