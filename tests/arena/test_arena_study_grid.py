@@ -82,7 +82,8 @@ def test_command_runs_a_grid(tmp_path, grid):
     text = md.read_text()
     assert ("delp arena study --arenas 2 --robots 2-3 --levels 0,1 --boxes 1,2 --seed0 0 --max-steps 250 "
             "--fallback any,idle") in text
-    table = CliRunner().invoke(cli, args[:-4], catch_exceptions=False)
+    table = CliRunner().invoke(cli, ["arena", "study", "--arenas", "1", "--robots", "2", "--levels", "0", "--boxes", "2,1",
+                                     "--fallback", "any,idle", "--max-steps", "100"], catch_exceptions=False)
     assert table.exit_code == 0 and "1 boxes, fallback idle" in table.stdout and "2 boxes, fallback any" in table.stdout
 
 
