@@ -6,25 +6,46 @@ from __future__ import annotations
 
 from typing import Sequence
 
-from delp import Answer, Context, Literal, Reasoner
+from delp import Answer, Context, Literal, Reasoner, Status, no_cyclic_gc
 from delp.context import describe
 from delp.source import DEFAULT_MAX_INPUT_BYTES
 
 Results = list[tuple[str, Literal | None, list[Answer]]]
 
 
-def answer_queries(r: Reasoner, queries: Sequence[str], *, full: bool = False, trees: bool = False) -> Results:
+Unlisted = dict[Literal, tuple[int, Status]]  # a query with variables -> (instances not listed, their status)
+
+
+def answer_queries(r: Reasoner, queries: Sequence[str], *, full: bool = False, trees: bool = False,
+                   all_instances: bool = False, unlisted: Unlisted | None = None) -> Results:
     """``(text, None, [answer])`` for a ground query, ``(text, literal, answers)`` for one with variables
     (the shape `cli.jsondoc.query_document` takes).  Every query is parsed before any is answered, so a
-    syntax error in the last one is reported before any work is done."""
+    syntax error in the last one is reported before any work is done.
+
+    A query with variables is answered for the instances that have an argument on either side
+    (`Reasoner.instances_with_arguments`); how many others there are, and their status, goes into
+    ``unlisted``.  With ``all_instances``, every instance is answered (`Reasoner.query_instances`)."""
     parsed = [(q, r.parse(q)) for q in queries]
     results: Results = []
     for text, lit in parsed:
         if lit.is_ground:
             results.append((text, None, [r.query(lit, full=full, explain=trees)]))
-        else:
+        elif all_instances:
             results.append((text, lit, r.query_instances(lit, full=full, explain=trees)))
+        else:
+            listed, others, status = r.instances_with_arguments(lit)
+            with no_cyclic_gc():
+                results.append((text, lit, [r.query(l, full=full, explain=trees) for l in listed]))
+            if others and unlisted is not None:
+                unlisted[lit] = (others, status)
     return results
+
+
+def unlisted_line(lit: Literal, others: int, status: Status) -> str:
+    """The line that stands for the instances of a query with variables that are not listed."""
+    why = "not in the program's language" if status is Status.UNKNOWN else "no argument on either side"
+    s = "" if others == 1 else "s"
+    return f"and {others:,} other instance{s} of {lit}: {status.value}, {why} (--all lists them)"
 
 
 def contextual(r: Reasoner, specs: Sequence[str | tuple[str, str]],

@@ -221,6 +221,7 @@ def results_document(
     derivation: bool = False,
     fact_labels: FactLabels | None = None,
     context: dict | None = None,
+    unlisted: Mapping | None = None,
 ) -> dict:
     """The `delp query --format json` document, as plain data: ``results`` (from `answer_json`, or a query's
     ``instances``), the ``context`` report when a context was given, and the table of every argument
@@ -252,11 +253,14 @@ def query_document(
     derivation: bool = False,
     fact_labels: FactLabels | None = None,
     context: dict | None = None,
+    unlisted: Mapping | None = None,
 ) -> dict:
     """The whole `delp query --format json` document, as plain data, from the answers of each query:
     ``(text, None, [answer])`` for a ground query, ``(text, literal, answers)`` for a query with variables
     (its ground instances).  ``context`` (`delp.context.describe`) is added as a top-level ``context``
-    object when given.  `delp query --json` and `delp serve` both build their documents here."""
+    object when given.  ``unlisted`` (query literal -> (count, status)): the instances a query with
+    variables did not list, each with no argument on either side — an ``unlisted`` object of the query,
+    and counted in its ``summary``.  `delp query --json` and `delp serve` both build their documents here."""
     if explain:
         namer.visit_answers([a for _, _, ans in results for a in ans], rejected=True, not_defeaters=not_defeaters)
     out: list[dict] = []
@@ -264,13 +268,17 @@ def query_document(
         if lit is None:
             out.append(answer_json(answers[0], namer, explain, not_defeaters=not_defeaters))
         else:
-            out.append(
-                {
-                    "query": str(lit),
-                    "instances": [answer_json(a, namer, explain, not_defeaters=not_defeaters) for a in answers],
-                    "summary": summary_json(answers),
-                }
-            )
+            entry: dict = {
+                "query": str(lit),
+                "instances": [answer_json(a, namer, explain, not_defeaters=not_defeaters) for a in answers],
+                "summary": summary_json(answers),
+            }
+            more = unlisted.get(lit) if unlisted else None
+            if more:
+                count, status = more
+                entry["summary"][status.value] += count
+                entry["unlisted"] = {"count": count, "answer": status.value}
+            out.append(entry)
     return results_document(out, namer, derivation=derivation, fact_labels=fact_labels, context=context)
 
 

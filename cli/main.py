@@ -17,10 +17,10 @@ from typing import Any, Sequence
 import click
 from rich.console import Console
 
-from delp import DelpError, Program, Reasoner, no_cyclic_gc
+from delp import DelpError, Program, Reasoner, Status, no_cyclic_gc
 
 from . import present
-from .answering import answer_queries, context_lines, context_summary, contextual
+from .answering import Unlisted, answer_queries, context_lines, context_summary, contextual, unlisted_line
 from .options import Limits, limit_options
 
 CRITERIA = ["specificity", "priorities"]
@@ -181,6 +181,20 @@ def cli() -> None:
     "(ground rules, arguments, comparisons, tree nodes).",
 )
 @click.option(
+    "--all",
+    "all_instances",
+    is_flag=True,
+    help="For a query with variables, list every ground instance (by default those with no argument on "
+    "either side are summed up in one line).",
+)
+@click.option(
+    "--only",
+    "only",
+    multiple=True,
+    type=click.Choice(["YES", "NO", "UNDECIDED", "UNKNOWN"], case_sensitive=False),
+    help="Print only the answers with this status (repeatable).",
+)
+@click.option(
     "--context",
     "contexts",
     multiple=True,
@@ -218,12 +232,22 @@ def query(**kwargs: Any) -> None:
         if o.fmt == "text" and not o.explain:
             parsed = [(q, r.parse(q)) for q in o.queries]
             # statuses alone: `Reasoner.status` may read them off symmetric queries (docs/api.md)
+            lines_out: list[str] = []
             with no_cyclic_gc():
-                lines_out = [
-                    present.status_line(l, r.status(l))
-                    for _, lit in parsed
-                    for l in ([lit] if lit.is_ground else r.instances(lit))
-                ]
+                for _, lit in parsed:
+                    if lit.is_ground or o.all_instances:
+                        for l in [lit] if lit.is_ground else r.instances(lit):
+                            status = r.status(l)
+                            if o.shows(status):
+                                lines_out.append(present.status_line(l, status))
+                        continue
+                    listed, others, others_status = r.instances_with_arguments(lit)
+                    for l in listed:
+                        status = r.status(l)
+                        if o.shows(status):
+                            lines_out.append(present.status_line(l, status))
+                    if others and o.shows(others_status):
+                        lines_out.append(unlisted_line(lit, others, others_status))
             clock.append(time.perf_counter())
             console, _ascii = make_console(o.ascii_only, o.width)
             for line in lines_out:
@@ -232,14 +256,20 @@ def query(**kwargs: Any) -> None:
                 _stats(r, clock, report)
             return
         want_trees = o.explain or o.fmt == "dot"
-        results = answer_queries(r, o.queries, full=o.full, trees=want_trees)
+        unlisted: Unlisted = {}
+        results = answer_queries(r, o.queries, full=o.full, trees=want_trees, all_instances=o.all_instances,
+                                 unlisted=unlisted)
+        if o.only:
+            results = [(t, l, kept) for t, l, ans in results
+                       if (kept := [a for a in ans if o.shows(a.status)]) or l is not None]
+            unlisted = {k: v for k, v in unlisted.items() if o.shows(v[1])}
         every = [a for _, _, ans in results for a in ans]
         nd = r.non_defeaters_in(every) if o.explain and (o.fmt == "json" or o.why_not) else None
         clock.append(time.perf_counter())
     except DelpError as e:
         fail(e)
         return
-    _show(results, every, nd, r.program, o, r.criterion_name, report)
+    _show(results, every, nd, r.program, o, r.criterion_name, report, unlisted)
     if o.stats:
         _stats(r, clock, report)
 
@@ -264,6 +294,11 @@ class QueryOptions:
     stats: bool
     limits: Limits
     contexts: tuple[str, ...] = ()
+    all_instances: bool = False
+    only: tuple[str, ...] = ()  # statuses to print (all when empty)
+
+    def shows(self, status: Status) -> bool:
+        return not self.only or status.value in self.only
 
     @classmethod
     def from_click(cls, kw: dict[str, Any]) -> "QueryOptions":
@@ -271,7 +306,7 @@ class QueryOptions:
         kw.pop("as_json", None)
         explain = kw.pop("explain") or kw["lines"] or kw["derivation"] or kw["why_not"]
         return cls(fmt=fmt, explain=explain, queries=tuple(kw.pop("queries")), includes=tuple(kw.pop("includes")),
-                   contexts=tuple(kw.pop("contexts")), **kw)
+                   contexts=tuple(kw.pop("contexts")), only=tuple(x.upper() for x in kw.pop("only")), **kw)
 
 
 def _stats(r: Reasoner, clock: list[float], report: dict | None = None) -> None:
@@ -285,14 +320,15 @@ def _stats(r: Reasoner, clock: list[float], report: dict | None = None) -> None:
     click.echo(present.stats_text(seconds, r.stats(), r.grounding), err=True)
 
 
-def _show(results, every, nd, prog: Program, o: QueryOptions, criterion: str, report: dict | None = None) -> None:
+def _show(results, every, nd, prog: Program, o: QueryOptions, criterion: str, report: dict | None = None,
+          unlisted: "Unlisted | None" = None) -> None:
     """Print the answers of `query` (with their explanations) in the chosen format."""
     fmt, explain, derivation, lines, why_not = o.fmt, o.explain, o.derivation, o.lines, o.why_not
     labels = prog.fact_labels() if derivation else None
     namer = present.Namer()
     if fmt == "json":
         doc = present.query_document(results, namer, explain, not_defeaters=nd, derivation=derivation,
-                                     fact_labels=labels, context=report)
+                                     fact_labels=labels, context=report, unlisted=unlisted)
         click.echo(present.dumps(doc), nl=False)
         return
     if fmt == "dot":
@@ -328,6 +364,12 @@ def _show(results, every, nd, prog: Program, o: QueryOptions, criterion: str, re
                 )
             else:
                 console.print(present.answer_line(a), markup=False, soft_wrap=True)
+            first = False
+        more = unlisted.get(lit) if unlisted and lit is not None else None
+        if more:
+            if explain and not first:
+                console.print()
+            console.print(unlisted_line(lit, *more), markup=False, soft_wrap=True)
             first = False
 
 

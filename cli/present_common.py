@@ -302,13 +302,16 @@ def listing_lines(program, predicate: str | None = None, arity: int | None = Non
     return [str(r) for r in rules] + [str(p) for p in prios]
 
 
-def instances_summary(answers: Sequence[Answer]) -> str:
-    """``6 instances: 1 YES, 1 NO, 4 UNDECIDED`` (statuses with no instance are left out)."""
+def instances_summary(answers: Sequence[Answer], others: int = 0, others_status: Status | None = None) -> str:
+    """``6 instances: 1 YES, 1 NO, 4 UNDECIDED`` (statuses with no instance are left out); ``others``
+    instances not listed, each with ``others_status``, are counted too."""
     counts: dict[str, int] = {}
     for a in answers:
         counts[a.status.value] = counts.get(a.status.value, 0) + 1
+    if others and others_status is not None:
+        counts[others_status.value] = counts.get(others_status.value, 0) + others
     parts = [f"{counts[s.value]} {s.value}" for s in Status if s.value in counts]
-    n = len(answers)
+    n = len(answers) + (others if others_status is not None else 0)
     return f"{n} instance{'s' if n != 1 else ''}" + (": " + ", ".join(parts) if parts else "")
 
 

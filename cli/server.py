@@ -57,7 +57,7 @@ from delp import (
 )
 from delp.source import DEFAULT_MAX_INPUT_BYTES
 
-from .answering import answer_queries, contextual
+from .answering import Unlisted, answer_queries, contextual
 from .jsondoc import dumps, query_document
 
 log = logging.getLogger("delp.server")
@@ -123,6 +123,7 @@ class QueryRequest:
     explain: bool = False
     full: bool = False
     budget: dict[str, float] = field(default_factory=dict)  # Budget field -> the (clamped) value asked
+    all: bool = False  # every instance of a query with variables (as `delp query --all`)
 
 
 def parse_request(doc: Any, max_queries: int = DEFAULT_MAX_QUERIES) -> QueryRequest:
@@ -133,9 +134,9 @@ def parse_request(doc: Any, max_queries: int = DEFAULT_MAX_QUERIES) -> QueryRequ
 
     if not isinstance(doc, dict):
         raise bad("the body must be a JSON object")
-    unknown = sorted(set(doc) - {"queries", "context", "explain", "full", "budget"})
+    unknown = sorted(set(doc) - {"queries", "context", "explain", "full", "all", "budget"})
     if unknown:
-        raise bad(f"unknown field(s): {', '.join(unknown)} (fields: queries, context, explain, full, budget)")
+        raise bad(f"unknown field(s): {', '.join(unknown)} (fields: queries, context, explain, full, all, budget)")
     queries = doc.get("queries")
     if not isinstance(queries, list) or not all(_text(q) for q in queries):
         raise bad('"queries" must be a list of strings, e.g. ["choose(box1)"]')
@@ -151,7 +152,7 @@ def parse_request(doc: Any, max_queries: int = DEFAULT_MAX_QUERIES) -> QueryRequ
             raise bad(f'context set {i} must be an object {{"op": "+" | "*" | "-", "clauses": "..."}}')
         sets.append((s["op"], s["clauses"]))
     flags = {}
-    for name in ("explain", "full"):
+    for name in ("explain", "full", "all"):
         v = doc.get(name, False)
         if not isinstance(v, bool):
             raise bad(f'"{name}" must be true or false')
@@ -170,7 +171,7 @@ def parse_request(doc: Any, max_queries: int = DEFAULT_MAX_QUERIES) -> QueryRequ
         if not ok:
             raise bad(f"budget {key!r} must be a positive {'number' if fld in FLOAT_FIELDS else 'integer'}")
         asked[fld] = value
-    return QueryRequest(tuple(queries), tuple(sets), flags["explain"], flags["full"], asked)
+    return QueryRequest(tuple(queries), tuple(sets), flags["explain"], flags["full"], asked, flags["all"])
 
 
 def _text(x: Any) -> bool:
@@ -260,9 +261,12 @@ class Engine:
                 base = self._reasoner(clamp(self.config.budget, req.budget))
                 view, report = contextual(base, req.context, self.config.max_input_bytes)
                 self._running = view
-                results = answer_queries(view, req.queries, full=req.full, trees=req.explain)
+                unlisted: Unlisted = {}
+                results = answer_queries(view, req.queries, full=req.full, trees=req.explain,
+                                         all_instances=req.all, unlisted=unlisted)
                 nd = view.non_defeaters_in([a for _, _, ans in results for a in ans]) if req.explain else None
-                return query_document(results, _namer(), req.explain, not_defeaters=nd, context=report)
+                return query_document(results, _namer(), req.explain, not_defeaters=nd, context=report,
+                                      unlisted=unlisted)
             except Interrupted:
                 self._forget()
                 raise

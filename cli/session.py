@@ -29,7 +29,7 @@ from delp.context import describe
 from delp.source import DEFAULT_MAX_INPUT_BYTES
 
 from . import present
-from .answering import context_lines
+from .answering import Unlisted, answer_queries, context_lines, unlisted_line
 from .commands import Quit, UsageError, files_only, resolve, unknown_command
 from .main import make_console
 from .reading import COMMAND, Input, code_chars, ends_with_dot, is_blank, open_construct, statement_spans
@@ -235,22 +235,28 @@ class Session:
         self.ask(lit)
 
     # --- answering (the same calls as `delp query`) ---------------------------------------------
-    def answers(self, lit: Literal, *, full: bool = False, explain: bool = False) -> list[Answer]:
-        r = self.view
-        if lit.is_ground:
-            return [r.query(lit, full=full, explain=explain)]
-        return r.query_instances(lit, full=full, explain=explain)
+    def answers(self, lit: Literal, *, full: bool = False, explain: bool = False,
+                unlisted: Unlisted | None = None) -> list[Answer]:
+        """As `delp query`: a query with variables answers its instances with an argument on either side,
+        and puts the count of the others in ``unlisted`` (`cli.answering.answer_queries`)."""
+        ((_text, _lit, answers),) = answer_queries(self.view, [str(lit)], full=full, trees=explain,
+                                                   unlisted=unlisted)
+        return answers
 
     def ask(self, lit: Literal) -> None:
         t0 = time.perf_counter()
-        answers = self.answers(lit)
+        unlisted: Unlisted = {}
+        answers = self.answers(lit, unlisted=unlisted)
         elapsed = time.perf_counter() - t0
-        if not answers:
+        if not answers and not unlisted:
             self.say(f"{lit}: no ground instances (the program has no constants)")
         for a in answers:
             self.say(present.answer_line(a))
-        if not lit.is_ground and len(answers) > 1:
-            self.note(present.instances_summary(answers))
+        for query, (others, status) in unlisted.items():
+            self.say(unlisted_line(query, others, status))
+        others, others_status = next(iter(unlisted.values()), (0, None))
+        if not lit.is_ground and len(answers) + others > 1:
+            self.note(present.instances_summary(answers, others, others_status))
         self.show_time(elapsed)
 
     def show_time(self, elapsed: float) -> None:

@@ -310,6 +310,22 @@ class DemandGrounder:
         with no_cyclic_gc():
             return self._demand(literals)
 
+    def demand_pattern(self, key: Key, pattern: Pattern) -> bool:
+        """Make the program complete for every literal of ``key`` matching ``pattern`` (raw values, None
+        where open), and for their complements: a call like any other, so that afterwards `literals_of`
+        holds every literal of F that matches it.  True if the program grew."""
+        with no_cyclic_gc():
+            self._call(key, pattern)
+            self._call((key[0], key[1], not key[2]), pattern)
+            if not self._new_consumers and not self._delta and not self._pending:
+                return False
+            self._run()
+            return self._materialize()
+
+    def literals_of(self, key: Key) -> list[tuple]:
+        """The argument values of the literals of F with ``key`` derived so far (live)."""
+        return self._by_key.get(key, [])
+
     def _demand(self, literals: Iterable[Literal]) -> bool:
         for lit in literals:
             key, args = _key(lit), lit.values()

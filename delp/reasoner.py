@@ -12,7 +12,7 @@ from __future__ import annotations
 import re
 import time
 from itertools import product
-from typing import Iterable
+from typing import Iterable, NamedTuple
 
 from .answers import Answer, Argument, NonDefeat, Status, Step, TreeNode
 from .arguments import Arg, ArgumentBase
@@ -30,7 +30,7 @@ from .grounding import GroundProgram, GroundRule, ground
 from .program import Program
 from .symmetry import Symmetry, Twins
 from .syntax import BUILTIN_PREDICATES, parse_query
-from .terms import Const, Literal, RuleKind
+from .terms import Const, Literal, RuleKind, Var
 
 
 def natural_key(c: Const) -> tuple:
@@ -151,6 +151,7 @@ class Reasoner:
         self._plain: dict[tuple[Literal, bool], Answer] = {}  # answers of plain queries (no trees), memoized
         self.universe = tuple(sorted(self.gp.universe, key=natural_key))
         self._constants = frozenset(self.gp.universe)  # the language test, O(arity) per query
+        self._f_index: dict[tuple, list[tuple]] | None = None  # F by predicate (full grounding)
 
     # --- contexts -----------------------------------------------------------------------------------
     def under(self, context: Context | Iterable[str | tuple[str, str]]) -> "Reasoner":
@@ -396,6 +397,72 @@ class Reasoner:
             self._searched.setdefault(_shape(lit), []).append(lit)
             self._searched_count += 1
 
+    def instances_with_arguments(self, query: str | Literal) -> "Instances":
+        """The ground instances of ``query`` that have an argument for them or for their complement, in
+        the order of `instances`, and how many other ground instances there are — each UNDECIDED (no
+        argument on either side), or UNKNOWN when the query is not in the program's language.
+
+        Found from F, the literals with a defeasible derivation (an instance with an argument on either
+        side has it, or its complement has), through an index by predicate — with demand grounding, after
+        demanding the query's pattern as one call — so the time grows with those instances, not with
+        |constants|^variables.  A built-in query is enumerated (`instances`)."""
+        lit = self.parse(query)
+        vars_ = lit.variables()
+        if not vars_:
+            return Instances([lit], 0, Status.UNDECIDED)
+        total = len(self.universe) ** len(vars_)
+        if self._is_builtin(lit):
+            return Instances(self.instances(lit), 0, Status.UNDECIDED)
+        if not self.in_language(lit):
+            return Instances([], total, Status.UNKNOWN)
+        pattern = tuple(None if type(a) is Var else a.value for a in lit.args)  # type: ignore[union-attr]
+        slots: dict[Var, list[int]] = {}
+        for i, a in enumerate(lit.args):
+            if type(a) is Var:
+                slots.setdefault(a, []).append(i)
+        found: dict[tuple, Literal] = {}
+        for negated in (lit.negated, not lit.negated):
+            key = (lit.predicate, lit.arity, negated)
+            for values in self._f_literals(key, pattern):
+                if any(p is not None and p != v for p, v in zip(pattern, values)):
+                    continue
+                if any(len({values[i] for i in where}) > 1 for where in slots.values()):
+                    continue  # p(X, X) and p(a, b)
+                binding = {v: Const(values[where[0]]) for v, where in slots.items()}
+                inst = lit.substitute(binding)
+                if all(c in self._constants for c in binding.values()):
+                    found.setdefault(tuple(natural_key(binding[v]) for v in vars_), inst)
+        listed = [found[k] for k in sorted(found)]
+        return Instances(listed, total - len(listed), Status.UNDECIDED)
+
+    def _f_literals(self, key: tuple, pattern: tuple) -> list[tuple]:
+        """The argument values of the literals of F with ``key`` (raw values): with demand grounding,
+        after the pattern's cone is ground."""
+        if self._grounder is None:
+            index = self._f_index
+            if index is None:
+                index = self._f_index = {}
+                gp = self.gp
+                for i in gp.derivable:
+                    l = gp.lit(i)
+                    index.setdefault((l.predicate, l.arity, l.negated), []).append(l.values())
+            return index.get(key, [])
+        t = time.perf_counter()
+        self.meter.start_query()
+        try:
+            if self._grounder.demand_pattern(key, pattern):
+                self.closure.sync()
+                self.args.sync()
+                self.criterion.sync()
+        except BaseException:
+            self.resets += 1
+            self._start_engine()
+            raise
+        finally:
+            self.meter.stop_query()
+            self.ground_seconds += time.perf_counter() - t
+        return list(self._grounder.literals_of(key))
+
     def instances(self, query: str | Literal) -> list[Literal]:
         """The ground instances of a query over the program's constants, in the documented order.
 
@@ -545,6 +612,15 @@ class Reasoner:
             "twin_roots": self.twin_roots,
             "orbit_skips": self.orbit_skips,
         }
+
+
+class Instances(NamedTuple):
+    """`Reasoner.instances_with_arguments`: the instances listed, and how many others there are, all with
+    the status ``others_status``."""
+
+    listed: list[Literal]
+    others: int
+    others_status: Status
 
 
 SYMMETRY_SOURCES = 32  # earlier queries of a shape tried as a symmetry's source: the first and the last so many

@@ -37,15 +37,30 @@ def test_query_several_and_json():
     assert [(x["query"], x["answer"]) for x in doc["results"]] == [("choose(box1)", "UNDECIDED"), ("choose(box2)", "YES")]
 
 
-def test_query_with_variables_lists_every_instance_in_order():
+def test_query_with_variables_lists_the_instances_with_arguments_in_order():
+    # the boxes have arguments on some side; khep1 and store have none (no rule concludes choose of a
+    # robot or of the store): they are summed up in one line, UNDECIDED, and listed with --all
     r = run("query", EX2, "choose(X)")
     assert r.exit_code == 0
-    lines = r.output.splitlines()
-    assert lines[:4] == ["choose(box1): UNDECIDED", "choose(box2): YES", "choose(box3): UNDECIDED", "choose(box4): NO"]
+    assert r.output.splitlines() == [
+        "choose(box1): UNDECIDED", "choose(box2): YES", "choose(box3): UNDECIDED", "choose(box4): NO",
+        "and 2 other instances of choose(X): UNDECIDED, no argument on either side (--all lists them)",
+    ]
+    every = run("query", EX2, "choose(X)", "--all").output.splitlines()
+    assert every[:4] == r.output.splitlines()[:4] and every[4:] == ["choose(khep1): UNDECIDED", "choose(store): UNDECIDED"]
     doc = json.loads(run("query", EX2, "choose(X)", "--json").output)
     (res,) = doc["results"]
-    assert res["query"] == "choose(X)" and res["summary"]["YES"] == 1
-    assert len(res["instances"]) == 6  # box1..box4, khep1, store
+    assert res["query"] == "choose(X)" and res["summary"] == {"YES": 1, "NO": 1, "UNDECIDED": 4, "UNKNOWN": 0}
+    assert len(res["instances"]) == 4 and res["unlisted"] == {"count": 2, "answer": "UNDECIDED"}
+    (res_all,) = json.loads(run("query", EX2, "choose(X)", "--json", "--all").output)["results"]
+    assert len(res_all["instances"]) == 6 and "unlisted" not in res_all and res_all["summary"] == res["summary"]
+
+
+def test_only_prints_the_answers_with_a_status():
+    r = run("query", EX2, "choose(X)", "choose(box2)", "--only", "yes", "--only", "NO")
+    assert r.output.splitlines() == ["choose(box2): YES", "choose(box4): NO", "choose(box2): YES"]
+    (res, ground) = json.loads(run("query", EX2, "choose(X)", "choose(box1)", "--json", "--only", "UNDECIDED").output)["results"]
+    assert [i["query"] for i in res["instances"]] == ["choose(box1)", "choose(box3)"] and res["unlisted"]["count"] == 2
 
 
 def test_check_and_ground():
@@ -155,12 +170,18 @@ def test_plain_answers_are_the_statuses_of_the_json_answers():
     from pathlib import Path
 
     prog = str(Path(__file__).parent / "data" / "arena16_level1.delp")
-    text = run("query", prog, "choose(X)", "~choose(box3)")
-    doc = json.loads(run("query", prog, "choose(X)", "~choose(box3)", "--json").output)
+    text = run("query", prog, "choose(X)", "~choose(box3)", "--all")
+    doc = json.loads(run("query", prog, "choose(X)", "~choose(box3)", "--json", "--all").output)
     want = [f"{i['query']}: {i['answer']}" for i in doc["results"][0]["instances"]]
     want.append(f"{doc['results'][1]['query']}: {doc['results'][1]['answer']}")
     assert text.exit_code == 0 and text.output.splitlines() == want
     assert len(want) > 16
+    # without --all, the same answers for the instances listed, and the others summed up alike
+    short = run("query", prog, "choose(X)", "~choose(box3)").output.splitlines()
+    (unlisted,) = [l for l in short if l.startswith("and ")]
+    assert [l for l in short if not l.startswith("and ")] == [l for l in want if l in short]
+    n = int(unlisted.split()[1])
+    assert n == len(want) - len(short) + 1 and all(l.endswith("UNDECIDED") for l in want if l not in short)
 
 
 @pytest.mark.parametrize("fmt", [[], ["--json"], ["--explain"]])

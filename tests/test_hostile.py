@@ -351,7 +351,9 @@ except BudgetExceeded as e:
     what = e.what
 report(base, what=what)
 """)
-    assert got["grown_mb"] < 1 + 8, got
+    # the memory is read every 5 ms at the budget checks (every 4,096 facts while they are indexed): the
+    # growth stops within a few MiB of the budget, not at the ~33 MiB that loading these facts takes
+    assert got["what"].startswith("memory") and got["grown_mb"] < 1 + 16, got
 
 
 @needs_proc

@@ -1,8 +1,10 @@
 """delp.reasoner: answers (Def. 5.3), the language, instances, determinism."""
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
-from delp import Program, QueryError, Reasoner, Status
+from delp import ContradictoryStrictPart, Program, QueryError, Reasoner, Status
 from helpers import PROGRAMS, answer, reasoner
 
 BIRDS = "bird(X) <- penguin(X). bird(tweety). penguin(opus). flies(X) -< bird(X). ~flies(X) -< penguin(X)."
@@ -193,3 +195,52 @@ def test_what_pi_derives_is_answered_from_its_consequences(grounding):
     # ~bird(opus) is read off its complement's status (asked just before): three from Π's consequences
     assert r.strict_statuses == 3
     assert r.status("flies(tweety)") is Status.YES and r.strict_statuses == 3  # defeasible: searched
+
+
+# --- variable queries that scale with their answers --------------------------------------------------
+def _law_of_listed_instances(r: Reasoner, query: str) -> None:
+    """Every ground instance not listed has no argument on either side and the status the result gives
+    the others (UNDECIDED; UNKNOWN outside the language); every listed one has an argument on some side;
+    the listed ones keep the order of `instances`."""
+    listed, others, others_status = r.instances_with_arguments(query)
+    everything = r.instances(query)
+    assert len(listed) + others == len(everything)
+    assert listed == [l for l in everything if l in set(listed)]
+    for l in everything:
+        a = r.query(l)
+        has = bool(a.arguments or a.complement_arguments)
+        assert has == (l in listed), l
+        if not has:
+            assert a.status is others_status
+
+
+@pytest.mark.parametrize("grounding", ["full", "demand"])
+@pytest.mark.parametrize("query", ["choose(X)", "~choose(X)", "pref(X, Y)", "nearer_than(X, Y, store)",
+                                   "nearer_than(X, X, O)", "same_size(box1, Y)"])
+def test_a_variable_query_lists_the_instances_with_arguments(grounding, query):
+    r = Reasoner(Program.from_files([PROGRAMS / "paper" / "example2.delp"]), grounding=grounding)
+    _law_of_listed_instances(r, query)
+
+
+def test_the_other_instances_are_counted_not_built():
+    # 2,000 constants and p(X, Y): 4 million instances, 2 with an argument (the facts' two pairs)
+    text = " ".join(f"c(k{i})." for i in range(2_000)) + " e(k1, k2). e(k2, k3). p(X, Y) -< e(X, Y)."
+    for grounding in ("auto", "demand"):
+        r = Reasoner(Program.from_text(text), grounding=grounding)
+        listed, others, _ = r.instances_with_arguments("p(X, Y)")
+        assert [str(l) for l in listed] == ["p(k1, k2)", "p(k2, k3)"] and others == 2_000 ** 2 - 2
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.data())
+def test_listed_instances_law_on_random_programs(data):
+    from strategies import unary_programs
+
+    text, _queries = data.draw(unary_programs())
+    grounding = data.draw(st.sampled_from(["full", "demand"]))
+    try:
+        r = Reasoner(Program.from_text(text), grounding=grounding)
+    except ContradictoryStrictPart:
+        return
+    for q in ("q0(X)", "~q1(X)", "q2(X)", "q3(X)"):
+        _law_of_listed_instances(r, q)

@@ -87,9 +87,11 @@ def test_queries_with_and_without_prefix_and_several_per_line():
 def test_query_with_variables_lists_every_instance_in_a_stable_order():
     s, out, _ = session(EXAMPLE2)
     got = run(s, out, "choose(X).").splitlines()
-    # one `delp query` line per instance, constants in natural order (the statuses are the engine's)
-    assert [line.split(": ")[0] for line in got] == [f"choose({c})" for c in ("box1", "box2", "box3", "box4", "khep1", "store")]
+    # as `delp query`: one line per instance with an argument on either side, constants in natural order
+    # (the statuses are the engine's), and one line for the others (khep1, store: no rule concludes them)
+    assert [line.split(": ")[0] for line in got[:4]] == [f"choose({c})" for c in ("box1", "box2", "box3", "box4")]
     assert got[1] == "choose(box2): YES" and got[3] == "choose(box4): NO"
+    assert got[4:] == ["and 2 other instances of choose(X): UNDECIDED, no argument on either side (--all lists them)"]
 
 
 def test_interactive_summary_of_instances():
