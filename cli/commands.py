@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Callable, Sequence
 
-from delp import Builtin, DelpError, Literal, Position, Priority, Program, ProgramError, Rule, Var, parse_query
+from delp import Builtin, DelpError, Expr, Literal, Position, Priority, Program, ProgramError, Rule, Var, parse_query
 
 from . import present
 from .main import CRITERIA
@@ -178,6 +178,8 @@ def _shape(rule: Rule) -> tuple:
     def term(t):
         if type(t) is Var:
             return ("V", names.setdefault(t.name, len(names)))
+        if type(t) is Expr:
+            return ("E", t.op, tuple(term(a) for a in t.args))
         return ("C", t)
 
     def item(b):

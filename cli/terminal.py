@@ -82,7 +82,7 @@ def _vocabulary(program: Program) -> tuple[dict[str, set[int]], list[str]]:
                 preds.setdefault(item.predicate, set()).add(item.arity)
                 args = item.args
             else:
-                args = (item.left, item.right)
+                args = item.terms()
             for a in args:
                 if type(a) is Const:
                     consts.setdefault(str(a), None)

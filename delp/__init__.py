@@ -13,6 +13,7 @@ from .errors import (
     DelpError,
     DelpSyntaxError,
     Interrupted,
+    EvaluationError,
     ProgramError,
     QueryError,
 )
@@ -20,7 +21,7 @@ from .grounding import GroundRule
 from .program import Program
 from .reasoner import Reasoner, load
 from .syntax import parse_query
-from .terms import Builtin, BuiltinOp, Const, Literal, Position, Priority, Rule, RuleKind, Var
+from .terms import Builtin, BuiltinOp, Const, Expr, Literal, Position, Priority, Rule, RuleKind, Var
 
 __version__ = "0.1.0"
 
@@ -31,6 +32,7 @@ __all__ = [
     "BudgetExceeded",
     "Builtin",
     "BuiltinOp",
+    "Expr",
     "Const",
     "Context",
     "ContextOp",
@@ -50,6 +52,7 @@ __all__ = [
     "Position",
     "Priority",
     "Program",
+    "EvaluationError",
     "ProgramError",
     "QueryError",
     "Reasoner",

@@ -16,7 +16,7 @@ the same ``max_rules`` budget fails at the same size, loudly.
 
 from __future__ import annotations
 
-from .demand import _bind, _builtins_hold, _Compiled, _extend
+from .demand import _bind, _builtins_hold, _Compiled, _extend, apply_checks, take_ready
 from typing import Callable
 
 from .grounding import Key, _key, _too_many, herbrand_universe
@@ -88,8 +88,14 @@ def consequences(
                     nb[free[k]] = v
                     todo.append((k + 1, nb))
                 continue
-            if last and not _builtins_hold(last, b):
-                continue
+            if last:
+                if plan.arith:
+                    got = apply_checks(last, b)
+                    if got is None:
+                        continue
+                    b = got
+                elif not _builtins_hold(last, b):
+                    continue
             ident = (plan.index, tuple(b))
             if ident in fired:
                 continue
@@ -143,8 +149,11 @@ def _steps(plan: _Compiled, pos: int, seeded: tuple[bool, ...]) -> tuple[tuple, 
     and the built-ins testable after it; then the slots left free and the built-ins on them."""
     bound = {i for i, v in enumerate(seeded) if v}
     pending = list(plan.builtins)
-    ready = tuple(b for b in pending if b[3] <= bound)
-    pending = [b for b in pending if not b[3] <= bound]
+    if plan.arith:
+        ready, pending = take_ready(pending, bound)
+    else:
+        ready = tuple(b for b in pending if b[3] <= bound)
+        pending = [b for b in pending if not b[3] <= bound]
     steps = []
     for i in range(len(plan.keys)):
         if i == pos:
@@ -159,8 +168,11 @@ def _steps(plan: _Compiled, pos: int, seeded: tuple[bool, ...]) -> tuple[tuple, 
                 binds.append((p, x, x in first))
                 first.add(x)
         bound |= plan.lit_slots[i]
-        now = tuple(b for b in pending if b[3] <= bound)
-        pending = [b for b in pending if not b[3] <= bound]
+        if plan.arith:
+            now, pending = take_ready(pending, bound)
+        else:
+            now = tuple(b for b in pending if b[3] <= bound)
+            pending = [b for b in pending if not b[3] <= bound]
         steps.append((i, plan.keys[i], tuple(positions), tuple(vals), tuple(binds), now))
     free = tuple(s for s in range(plan.nvars) if s not in bound)
     return (ready, tuple(steps)), free, tuple(pending)
@@ -178,8 +190,14 @@ def _join(
     if got is None:
         got = cache[ck] = _steps(plan, pos, ck[2])
     (ready0, steps), free, last = got
-    if ready0 and not _builtins_hold(ready0, seed):
-        return False
+    arith = plan.arith
+    if ready0:
+        if arith:
+            seed = apply_checks(ready0, seed)  # type: ignore[assignment]
+            if seed is None:
+                return False
+        elif not _builtins_hold(ready0, seed):
+            return False
     n = len(steps)
     stack = [(0, seed)]
     count = 0
@@ -199,7 +217,14 @@ def _join(
             if cur is not None and args in cur:
                 continue
             nb = _extend(b, args, binds)
-            if nb is None or (ready and not _builtins_hold(ready, nb)):
+            if nb is None:
                 continue
+            if ready:
+                if arith:
+                    nb = apply_checks(ready, nb)
+                    if nb is None:
+                        continue
+                elif not _builtins_hold(ready, nb):
+                    continue
             stack.append((k + 1, nb))
     return False

@@ -51,7 +51,7 @@ from __future__ import annotations
 from typing import Any, Callable, Iterable
 
 from .budget import no_cyclic_gc
-from .builtins import holds
+from .builtins import Arith, holds
 from .grounding import GroundProgram, GroundRule, Key, _key, _too_many, herbrand_universe, keep_instance, signatures
 from .program import Program
 from .terms import Builtin, BuiltinOp, Const, Literal, Rule, RuleKind, Var
@@ -78,7 +78,8 @@ class _Compiled:
     constant or slot), so that bindings are lists and no variable is hashed in the inner loops."""
 
     __slots__ = (
-        "index", "rule", "kind", "nvars", "vars", "head_key", "head", "keys", "lits", "builtins", "lit_slots", "_shapes"
+        "index", "rule", "kind", "nvars", "vars", "head_key", "head", "keys", "lits", "builtins", "lit_slots", "_shapes",
+        "arith",
     )
 
     def __init__(self, index: int, rule: Rule) -> None:
@@ -98,8 +99,12 @@ class _Compiled:
         self.keys = tuple(_key(l) for l in lits)
         self.lits = tuple(tuple(term(t) for t in l.args) for l in lits)
         self.lit_slots = tuple(frozenset(slot[v] for v in l.variables()) for l in lits)
-        self.builtins = tuple(
-            (b.op, term(b.left), term(b.right), frozenset(slot[v] for v in b.variables())) for b in rule.builtins()
+        # an arithmetic built-in is an `Arith` (slots for keys); the others (op, term, term, slots)
+        self.arith = any(b.arithmetic for b in rule.builtins())
+        self.builtins: tuple[Any, ...] = tuple(
+            Arith(b, rule, slot.__getitem__) if b.arithmetic else
+            (b.op, term(b.left), term(b.right), frozenset(slot[v] for v in b.variables()))
+            for b in rule.builtins()
         )
         self._shapes: dict[tuple[bool, ...], tuple] = {}
 
@@ -117,6 +122,9 @@ class _Compiled:
 
         def ready():
             nonlocal pending
+            if self.arith:
+                now, pending = take_ready(pending, bound)
+                return now
             now = [b for b in pending if b[3] <= bound]
             pending = [b for b in pending if not b[3] <= bound]
             return tuple(now)
@@ -206,6 +214,52 @@ def _indexed(index: dict, key: Key, positions: tuple, args_list: list) -> dict:
         for a in args_list:
             got.setdefault(tuple([a[p] for p in positions]), []).append(a)
     return got
+
+
+def take_ready(pending: list, bound: set) -> tuple[tuple, list]:
+    """The built-ins of ``pending`` testable with the slots of ``bound`` (in an order where each ``is``
+    that binds comes before the built-ins that need its slot, which it adds to ``bound``), and the rest."""
+    now: list = []
+    grew = True
+    while grew:
+        grew = False
+        still = []
+        for b in pending:
+            if type(b) is Arith:
+                if b.needs <= bound:
+                    now.append(b)
+                    if b.is_ and not b.target[0] and b.target[1] not in bound:
+                        bound.add(b.target[1])
+                        grew = True
+                    continue
+            elif b[3] <= bound:
+                now.append(b)
+                continue
+            still.append(b)
+        pending = still
+    return tuple(now), pending
+
+
+def apply_checks(checks: tuple, b: list) -> list | None:
+    """The binding after the checks of a rule with arithmetic built-ins (a copy, extended by each ``is``
+    that binds), or None if one is false.  Raises `delp.errors.EvaluationError` (division by zero, type
+    error)."""
+    for c in checks:
+        if type(c) is Arith:
+            if c.is_:
+                is_c, x = c.target
+                if not is_c and b[x] is None:
+                    v = c.value(b.__getitem__)
+                    b = b[:]
+                    b[x] = v
+                    continue
+            if not c.test(b.__getitem__):
+                return None
+            continue
+        op, (lc, lx), (rc, rx), _slots = c
+        if not _eval(op, lx if lc else b[lx], rx if rc else b[rx]):
+            return None
+    return b
 
 
 def _builtins_hold(checks: tuple, b: list) -> bool:
@@ -455,6 +509,8 @@ class DemandGrounder:
             fresh = self._new_consumers
             self._new_consumers = []
             self._round += 1
+            if self.tick is not None and not self._round & 1023:
+                self.tick()  # a rule that counts makes one round per literal: the clock between rounds
             old = self._round - 1  # consumers born before this are joined with the delta only
             delta_sets = {k: set(v) for k, v in delta.items()}
             delta_index: dict = {}  # (key, positions) -> values -> the delta's literals
@@ -506,11 +562,17 @@ class DemandGrounder:
         keys = plan.keys
         n = len(keys)
         checks = c.checks
-        b0 = c.seed
+        b0: Any = c.seed
         if n == 0:  # its built-ins are tested by `_complete`
             return [b0]
-        if checks[0] and not _builtins_hold(checks[0], b0):
-            return []
+        arith = plan.arith
+        if checks[0]:
+            if arith:
+                b0 = apply_checks(checks[0], b0)
+                if b0 is None:
+                    return []
+            elif not _builtins_hold(checks[0], b0):
+                return []
         access = c.access
         calls = self._calls
         lookup = self._lookup
@@ -571,8 +633,13 @@ class DemandGrounder:
                     raise _too_many(self.max_rules)
                 continue
             chk = checks[i + 1]
-            if chk and not _builtins_hold(chk, nb):
-                continue
+            if chk:
+                if arith:
+                    nb = apply_checks(chk, nb)
+                    if nb is None:
+                        continue
+                elif not _builtins_hold(chk, nb):
+                    continue
             stack.append([i + 1, nb, cands(i + 1, nb), 0])
         return out
 
@@ -580,6 +647,9 @@ class DemandGrounder:
         """Bind the slots no body literal binds (over the Herbrand universe) and test the last built-ins."""
         last = c.checks[-1]
         free = c.free
+        if c.rule.arith and last:
+            self._complete_arith(c, binding, last, free)
+            return
         if not free:
             if not last or _builtins_hold(last, binding):
                 self._emit(c, binding)
@@ -595,6 +665,28 @@ class DemandGrounder:
             if k == len(free):
                 if not last or _builtins_hold(last, b):
                     self._emit(c, b)
+                continue
+            slot = free[k]
+            for const in reversed(self._universe_values):
+                nb = b[:]
+                nb[slot] = const
+                todo.append((k + 1, nb))
+
+    def _complete_arith(self, c: _Consumer, binding: list, last: tuple, free: tuple) -> None:
+        """`_complete` for a rule with arithmetic built-ins: the free slots (of plain built-ins only) over
+        the Herbrand universe, then the last checks, an ``is`` binding its slot."""
+        todo: list[tuple[int, list]] = [(0, binding)]
+        tick = self.tick
+        steps = 0
+        while todo:
+            k, b = todo.pop()
+            steps += 1
+            if tick is not None and not steps & 4095:
+                tick()
+            if k == len(free):
+                got = apply_checks(last, b)
+                if got is not None:
+                    self._emit(c, got)
                 continue
             slot = free[k]
             for const in reversed(self._universe_values):

@@ -64,6 +64,12 @@ class ProgramError(DelpError):
         return (type(self), (self.message, self.position, self.hint))
 
 
+class EvaluationError(ProgramError):
+    """An arithmetic built-in that cannot be evaluated on the values it gets: a division by zero, or a
+    non-integer in an integer expression (Prolog's evaluation and type errors).  It names the rule, the
+    built-in and the binding; ``position`` is the rule's."""
+
+
 class ContradictoryStrictPart(DelpError):
     """Π (facts and strict rules) derives a complementary pair: the program is not a DeLP program.
 

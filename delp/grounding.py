@@ -19,7 +19,7 @@ from itertools import product
 from typing import Callable, Iterator
 
 from .budget import no_cyclic_gc
-from .builtins import holds
+from .builtins import Arith, holds
 from .errors import BudgetExceeded
 from .program import Program
 from .terms import Builtin, Const, Literal, Rule, RuleKind, Var
@@ -198,7 +198,7 @@ def herbrand_universe(program: Program) -> tuple[Const, ...]:
             if type(t) is Const:
                 seen.setdefault(t, None)
         for b in r.body:
-            terms = b.args if type(b) is Literal else (b.left, b.right)
+            terms = b.args if type(b) is Literal else b.terms()
             for t in terms:
                 if type(t) is Const:
                     seen.setdefault(t, None)
@@ -220,14 +220,14 @@ class _Store:
 
     def __init__(self) -> None:
         self.by_key: dict[Key, list[tuple[Const, ...]]] = {}
-        self.members: set[tuple[Key, tuple[Const, ...]]] = set()
+        self.members: dict[tuple[Key, tuple[Const, ...]], int] = {}  # each literal's place in F
         self.by_arg: dict[tuple[Key, int, Const], list[tuple[Const, ...]]] = {}
 
     def add(self, key: Key, args: tuple[Const, ...]) -> bool:
         m = (key, args)
         if m in self.members:
             return False
-        self.members.add(m)
+        self.members[m] = len(self.members)
         self.by_key.setdefault(key, []).append(args)
         for i, a in enumerate(args):
             self.by_arg.setdefault((key, i, a), []).append(args)
@@ -263,7 +263,10 @@ def _match(pattern: tuple, args: tuple[Const, ...], binding: dict) -> dict | Non
 
 
 class _Plan:
-    """A schematic rule prepared for joining: body literals, built-ins, and which built-in to test when."""
+    """A schematic rule prepared for joining: body literals, built-ins, and which built-in to test when.
+
+    ``arith``: the rule has an arithmetic built-in; its checks are then `Arith` objects (an ``is``
+    binds its variable there, if no literal bound it before) and plain `Builtin`, applied by `_apply_all`."""
 
     def __init__(self, index: int, rule: Rule) -> None:
         self.index = index
@@ -271,6 +274,10 @@ class _Plan:
         self.lits = rule.literals()
         self.keys = [_key(l) for l in self.lits]
         self.builtins = rule.builtins()
+        self.arith = any(b.arithmetic for b in self.builtins)
+        if self.arith:
+            self._arith_plan()
+            return
         bound: set[Var] = set()
         # built-ins checkable after literal i (i = -1: before any literal)
         self.checks: list[list[Builtin]] = [[] for _ in range(len(self.lits) + 1)]
@@ -285,12 +292,63 @@ class _Plan:
         self.free_builtins = pending  # need variables from the Herbrand universe
         self.free_vars = [v for v in rule.variables() if v not in bound]
 
+    def _arith_plan(self) -> None:
+        """The checks of a rule with arithmetic: each built-in as soon as the variables it needs are bound
+        (for ``is``: its expression's), an ``is`` binding its variable if it is not bound yet."""
+        bound: set[Var] = set()
+        self.checks = [[] for _ in range(len(self.lits) + 1)]
+        pending: list = [Arith(b, self.rule) if b.arithmetic else b for b in self.builtins]
+        for i in range(-1, len(self.lits)):
+            if i >= 0:
+                bound.update(self.lits[i].variables())
+            grew = True
+            while grew:  # an `is` that binds may make others ready
+                grew = False
+                still = []
+                for b in pending:
+                    needs = b.needs if type(b) is Arith else set(b.variables())
+                    if needs <= bound:
+                        self.checks[i + 1].append(b)
+                        if type(b) is Arith and b.is_ and not b.target[0] and b.target[1] not in bound:
+                            bound.add(b.target[1])
+                            grew = True
+                    else:
+                        still.append(b)
+                pending = still
+        self.free_builtins = pending  # plain built-ins on variables from the Herbrand universe
+        self.free_vars = [v for v in self.rule.variables() if v not in bound]
+
 
 def _holds_all(checks: list[Builtin], binding: dict) -> bool:
     for b in checks:
         if not holds(b.substitute(binding)):
             return False
     return True
+
+
+def _apply_all(checks: list, binding: dict) -> dict | None:
+    """The binding after the checks of a rule with arithmetic (extended by each ``is`` that binds), or
+    None if one is false.  Raises `delp.errors.EvaluationError` on a division by zero or a type error."""
+    get = None
+    for b in checks:
+        if type(b) is Builtin:
+            if not holds(b.substitute(binding)):
+                return None
+            continue
+        if get is None:
+            get = _getter(binding)
+        is_c, x = b.target if b.is_ else (True, None)
+        if b.is_ and not is_c and x not in binding:
+            binding = dict(binding)
+            binding[x] = Const(b.value(get))
+            get = _getter(binding)
+        elif not b.test(get):
+            return None
+    return binding
+
+
+def _getter(binding: dict):
+    return lambda v: binding[v].value
 
 
 TICK_EVERY = 4096  # join steps between two checks of the clock and of interrupts
@@ -304,6 +362,9 @@ def _join(
     length), and ``tick`` is called every `TICK_EVERY` steps (the time budget, interrupts)."""
     lits, keys, checks = plan.lits, plan.keys, plan.checks
     n = len(lits)
+    if plan.arith:
+        yield from _join_arith(store, plan, delta_pos, delta, tick)
+        return
     if not _holds_all(checks[0], {}):
         return
     if n == 0:
@@ -340,6 +401,62 @@ def _join(
         nb = _match(lits[i].args, cl[k], binding)
         if nb is None or not _holds_all(checks[i + 1], nb):
             continue
+        if i + 1 == n:
+            yield nb
+        else:
+            stack.append([i + 1, nb, cands(i + 1, nb), 0])
+
+
+def _join_arith(
+    store: _Store, plan: _Plan, delta_pos: int, delta: dict[Key, set], tick: Callable[[], None] | None = None
+) -> Iterator[dict]:
+    """`_join` for a rule with arithmetic built-ins: the same search, the checks applied by `_apply_all`."""
+    lits, keys, checks = plan.lits, plan.keys, plan.checks
+    n = len(lits)
+    b0 = _apply_all(checks[0], {})
+    if b0 is None:
+        return
+    if n == 0:
+        yield b0
+        return
+    order = store.members
+
+    def cands(i: int, binding: dict) -> list[tuple[Const, ...]]:
+        key = keys[i]
+        pattern = lits[i].args
+        if i == delta_pos:
+            if key not in delta:
+                return []
+            new = delta[key]
+            # the delta's literals in the order of F (as `_join` takes them), without scanning F: a rule
+            # that counts is joined with one new literal per round (`_match` tests the pattern)
+            return [m[1] for m in sorted(new, key=order.__getitem__)]
+        if i < delta_pos:
+            old = delta.get(key)
+            if not old:
+                return list(store.candidates(key, pattern, binding))
+            return [a for a in store.candidates(key, pattern, binding) if (key, a) not in old]
+        return list(store.candidates(key, pattern, binding))
+
+    stack: list[list] = [[0, b0, cands(0, b0), 0]]
+    steps = 0
+    while stack:
+        frame = stack[-1]
+        i, binding, cl, k = frame
+        if k >= len(cl):
+            stack.pop()
+            continue
+        frame[3] = k + 1
+        steps += 1
+        if tick is not None and steps % TICK_EVERY == 0:
+            tick()
+        nb = _match(lits[i].args, cl[k], binding)
+        if nb is None:
+            continue
+        if checks[i + 1]:
+            nb = _apply_all(checks[i + 1], nb)
+            if nb is None:
+                continue
         if i + 1 == n:
             yield nb
         else:

@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Callable, Iterable, Iterator, Sequence
 
 from .budget import Budget, Meter, no_cyclic_gc
+from .builtins import check_rule
 from .errors import DelpError, ProgramError
 from .source import DEFAULT_MAX_INPUT_BYTES, InputCap, check_text, read_file, read_stdin
 from .syntax import Include, parse_statements
@@ -165,6 +166,8 @@ def _expand(text: str, source: str, base: Path, rules: list, prios: list, stack:
 def _validate(p: Program) -> None:
     labelled: dict[str, Rule] = {}
     for r in p.rules:
+        if r.body:
+            check_rule(r)
         if r.label is None:
             continue
         prev = labelled.get(r.label)

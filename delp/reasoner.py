@@ -30,7 +30,7 @@ from .grounding import GroundProgram, GroundRule, ground
 from .program import Program
 from .symmetry import Symmetry, Twins
 from .syntax import BUILTIN_PREDICATES, parse_query
-from .terms import Const, Literal, RuleKind
+from .terms import Builtin, BuiltinOp, Const, Literal, RuleKind
 
 
 def natural_key(c: Const) -> tuple:
@@ -148,6 +148,8 @@ class Reasoner:
         self._plain: dict[tuple[Literal, bool], Answer] = {}  # answers of plain queries (no trees), memoized
         self.universe = tuple(sorted(self.gp.universe, key=natural_key))
         self._constants = frozenset(self.gp.universe)  # the language test, O(arity) per query
+        # integers `is` can make: the language test asks the ground program about them (`_derived`)
+        self._arith = any(type(b) is Builtin and b.op is BuiltinOp.IS for r in program.rules for b in r.body)
 
     # --- contexts -----------------------------------------------------------------------------------
     def under(self, context: Context | Iterable[str | tuple[str, str]]) -> "Reasoner":
@@ -199,7 +201,29 @@ class Reasoner:
         if lit.signature not in self.gp.signatures and not self._is_builtin(lit):
             return False
         known = self._constants
-        return all(a in known for a in lit.args if type(a) is Const)
+        if all(a in known for a in lit.args if type(a) is Const):
+            return True
+        return self._arith and self._derived(lit)
+
+    def _derived(self, lit: Literal) -> bool:
+        """Is a ground literal whose integers are not all written in the program in the language all the
+        same?  Such integers are made by ``is``: they belong to the language as derived, so the literal is
+        in it iff it or its complement has a defeasible derivation (lies in F) — a fact about the ground
+        program that full and demand grounding share (on demand, after grounding the literal's cone).  A
+        literal with a symbol the program does not have is never in the language."""
+        known = self._constants
+        if not lit.is_ground or any(a not in known and type(a.value) is not int for a in lit.args):  # type: ignore[union-attr]
+            return False
+        if self._grounder is not None:
+            self.meter.start_query()
+            try:
+                with no_cyclic_gc():
+                    self._demand(lit)
+            finally:
+                self.meter.stop_query()
+        gp = self.gp
+        lid = gp.index.get(lit)
+        return lid is not None and (lid in gp.derivable or gp.comp[lid] in gp.derivable)
 
     @staticmethod
     def _is_builtin(lit: Literal) -> bool:

@@ -8,7 +8,7 @@ rules keep their labels), defeat, acceptable lines, marking, warrant — is defi
 rules, never by the name of a constant.  So σ maps the arguments for q onto those for σ(q), its trees onto
 theirs, and the status of σ(q) is the status of q.  Built-ins agree: ``diff``, ``=`` and ``!=`` compare
 constants for identity, which a permutation preserves, and ``<``, ``=<``, ``>``, ``>=`` hold between integers
-only, which σ never moves.
+only, which σ never moves; arithmetic (``is``, ``=:=``, expressions) reads integers only, and makes them.
 
 **Relevant facts only.**  A whole camera frame is rarely symmetric: ``far(box3, khep2)`` tells box3 from
 box7 even where robot khep1's reasoning never looks at khep2.  With demand-driven grounding
@@ -89,7 +89,7 @@ class Symmetry:
                     self.by_constant.setdefault(v, []).append(f)
                 continue
             for lit in (r.head, *r.body):
-                terms = lit.args if type(lit) is Literal else (lit.left, lit.right)
+                terms = lit.args if type(lit) is Literal else lit.terms()
                 fixed.update(t.value for t in terms if type(t) is Const)
         self.fixed = frozenset(fixed)  # constants written in rules: a symmetry must not move them
         self._masks: dict[int, tuple[tuple[bool, ...], ...]] = {}

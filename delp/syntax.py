@@ -17,9 +17,11 @@ from lark import Lark, Token, Transformer
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
 
 from .errors import DelpError, DelpSyntaxError, ProgramError
-from .terms import ANONYMOUS, Builtin, BuiltinOp, Const, Literal, Position, Priority, Rule, RuleKind, Var
+from .terms import ANONYMOUS, FUNCTIONS, Builtin, BuiltinOp, Const, Expr, Literal, Position, Priority, Rule, RuleKind, Var
 
 _CMP = {
+    "=:=": BuiltinOp.AEQ,
+    "=\\=": BuiltinOp.ANE,
     "=": BuiltinOp.EQ,
     "!=": BuiltinOp.NE,
     "\\=": BuiltinOp.NE,
@@ -50,6 +52,12 @@ _TOKEN_NAMES = {
     "TRUE": "'true'",
     "CMP_OP": "a comparison operator",
     "GT": "'>'",
+    "IS": "'is'",
+    "MOD": "'mod'",
+    "PLUS": "'+'",
+    "MINUS": "'-'",
+    "STAR": "'*'",
+    "IDIV": "'//'",
     "AT_LABEL": "a label '@name'",
     "INCLUDE": "'#include'",
     "QUERY_PREFIX": "'?-'",
@@ -133,9 +141,75 @@ class _Build(Transformer):
         first = items[0] if negated else tok
         return _Located(lit, self._pos(first))
 
+    # expressions (built-in operands) and the body items that share their first tokens
+    def e_var(self, items):
+        return _Located(self.var(items), self._pos(items[0]))
+
+    def e_name(self, items):
+        tok = items[0]
+        return _Located(_Call(str(tok), (), True), self._pos(tok))
+
+    def e_int(self, items):
+        return _Located(Const(int(items[0])), self._pos(items[0]))
+
+    def e_str(self, items):
+        return _Located(Const(_unquote(str(items[0]))), self._pos(items[0]))
+
+    def paren(self, items):
+        inner = items[1]
+        if isinstance(inner.value, _Call):  # `(abs(X))` is an expression, `(a)` the constant a
+            return _Located(_operand(inner), inner.position)
+        return inner
+
+    def call(self, items):
+        tok = items[0]
+        args = tuple(i for i in items[2:] if not isinstance(i, Token))
+        return _Located(_Call(str(tok), args, False), self._pos(tok))
+
+    def binop(self, items):
+        left, op, right = items
+        return _Located(Expr(str(op), (_operand(left), _operand(right))), left.position)
+
+    def negation(self, items):
+        op, arg = items
+        return _Located(Expr("neg", (_operand(arg),)), self._pos(op))
+
+    def body_plain(self, items):
+        item = items[0]
+        v = item.value
+        if isinstance(v, _Call):
+            return _Located(Literal(v.name, tuple(_literal_arg(a) for a in v.args)), item.position)
+        raise ProgramError(
+            f"{_operand(item)} is not a literal",
+            item.position,
+            hint="a rule body holds literals and built-ins such as X < 3 or N1 is N + 1",
+        )
+
+    def body_negated(self, items):
+        neg, (name, args, _tok) = items
+        return _Located(Literal(name, args, True), self._pos(neg))
+
     def comparison(self, items):
         left, op, right = items
-        return _Located(Builtin(_CMP[str(op)], left, right), self._pos(op))
+        b = Builtin(_CMP[str(op)], _operand(left), _operand(right))
+        if b.op in (BuiltinOp.EQ, BuiltinOp.NE) and (type(b.left) is Expr or type(b.right) is Expr):
+            raise ProgramError(
+                f"{b} compares terms, not values: an arithmetic expression cannot be an operand of {op}",
+                self._pos(op),
+                hint="compare values with =:= or =\\= (N =:= M + 1), or bind one with is",
+            )
+        return _Located(b, self._pos(op))
+
+    def is_builtin(self, items):
+        left, op, right = items
+        target = _operand(left)
+        if type(target) is Expr:
+            raise ProgramError(
+                f"the left side of is must be a variable or a constant, not {target}",
+                left.position,
+                hint="write N is M + 1 (the variable first), or compare values with =:=",
+            )
+        return _Located(Builtin(BuiltinOp.IS, target, _operand(right)), self._pos(op))
 
     # bodies
     def true_body(self, items):
@@ -200,6 +274,48 @@ class _Build(Transformer):
 class _Located:
     value: object
     position: Position
+
+
+@dataclass(frozen=True, slots=True)
+class _Call:
+    """``name`` or ``name(a1, ..., an)`` read where a literal or an expression may stand: a literal in a
+    body, an arithmetic function (or, bare, a symbol) in a built-in's operand."""
+
+    name: str
+    args: tuple  # of _Located
+    bare: bool
+
+
+def _operand(item: _Located):
+    """The term or expression an operand stands for."""
+    v = item.value
+    if not isinstance(v, _Call):
+        return v
+    if v.bare:
+        return Const(v.name)
+    spec = FUNCTIONS.get(v.name)
+    if spec is None or spec[2] or v.name == "neg" or spec[0] != len(v.args):
+        known = "abs/1, min/2, max/2 and the operators + - * // mod"
+        raise ProgramError(f"unknown arithmetic function {v.name}/{len(v.args)}", item.position, hint=f"the functions are {known}")
+    return Expr(v.name, tuple(_operand(a) for a in v.args))
+
+
+def _literal_arg(item: _Located):
+    v = item.value
+    if isinstance(v, _Call):
+        if v.bare:
+            return Const(v.name)
+        raise ProgramError(
+            f"the argument {v.name}(...) is a compound term; DeLP's terms are constants and variables",
+            item.position,
+        )
+    if type(v) is Expr:
+        raise ProgramError(
+            f"an argument of a literal cannot be an arithmetic expression: {v}",
+            item.position,
+            hint="compute it first with is: N1 is N + 1, p(N1)",
+        )
+    return v
 
 
 def _unquote(s: str) -> str:

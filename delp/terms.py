@@ -160,9 +160,93 @@ class BuiltinOp(str, Enum):
     LE = "=<"
     GT = ">"
     GE = ">="
+    IS = "is"  # X is Expr: the only built-in that binds a variable
+    AEQ = "=:="  # equal values of two integer expressions
+    ANE = "=\\="  # different values of two integer expressions
 
 
-_INFIX = {BuiltinOp.EQ, BuiltinOp.NE, BuiltinOp.LT, BuiltinOp.LE, BuiltinOp.GT, BuiltinOp.GE}
+_INFIX = {
+    BuiltinOp.EQ, BuiltinOp.NE, BuiltinOp.LT, BuiltinOp.LE, BuiltinOp.GT, BuiltinOp.GE,
+    BuiltinOp.IS, BuiltinOp.AEQ, BuiltinOp.ANE,
+}
+# the comparisons that read their operands as integer expressions (type errors raise) even when both
+# are plain terms; `<` and the others do so only when an operand has an operator
+ARITH_OPS = frozenset({BuiltinOp.IS, BuiltinOp.AEQ, BuiltinOp.ANE})
+ORDER_OPS = frozenset({BuiltinOp.LT, BuiltinOp.LE, BuiltinOp.GT, BuiltinOp.GE})
+
+# Arithmetic functions: name -> (arity, precedence, infix).  Precedences as in Prolog (yfx for the
+# binary operators; unary minus fy 200); functions and leaves have precedence 0.
+FUNCTIONS = {
+    "+": (2, 500, True),
+    "-": (2, 500, True),
+    "*": (2, 400, True),
+    "//": (2, 400, True),
+    "mod": (2, 400, True),
+    "neg": (1, 200, False),  # unary minus, printed -E
+    "abs": (1, 0, False),
+    "min": (2, 0, False),
+    "max": (2, 0, False),
+}
+
+
+@final
+@dataclass(frozen=True, slots=True)
+class Expr:
+    """An integer expression with an operator: ``N + 1``, ``abs(X - Y)``, ``-(X)``.  Its leaves are
+    terms (a variable, an integer; any other constant is a type error when it is evaluated).  Only the
+    arithmetic built-ins hold expressions; printing gives the source form the parser reads back."""
+
+    op: str
+    args: tuple["Term | Expr", ...]
+
+    def variables(self) -> tuple[Var, ...]:
+        out: dict[Var, None] = {}
+        for t in self.leaves():
+            if type(t) is Var:
+                out.setdefault(t, None)
+        return tuple(out)
+
+    def leaves(self) -> tuple[Term, ...]:
+        out: list = []
+        todo: list = [self]
+        while todo:  # iterative, left to right
+            e = todo.pop()
+            if type(e) is Expr:
+                todo.extend(reversed(e.args))
+            else:
+                out.append(e)
+        return tuple(out)
+
+    def substitute(self, binding: dict) -> "Expr":
+        return Expr(self.op, tuple(a.substitute(binding) if type(a) is Expr else binding.get(a, a) if type(a) is Var else a for a in self.args))
+
+    @property
+    def precedence(self) -> int:
+        return FUNCTIONS[self.op][1]
+
+    def __str__(self) -> str:
+        op, args = self.op, self.args
+        _arity, prec, infix = FUNCTIONS[op]
+        if infix:
+            left, right = args
+            return f"{_operand(left, prec)} {op} {_operand(right, prec - 1)}"
+        if op == "neg":
+            a = args[0]
+            # `-1` would read back as the integer -1, `-X` as neg(X): a constant or an operator in parentheses
+            return f"-{a}" if type(a) is Var else f"-({a})"
+        return f"{op}({', '.join(str(a) for a in args)})"
+
+
+def _operand(t: "Term | Expr", limit: int) -> str:
+    """An operand printed for an operator position that takes precedence up to ``limit``."""
+    if type(t) is Expr and t.precedence > limit:
+        return f"({t})"
+    if type(t) is Const and isinstance(t.value, int) and t.value < 0 and limit < 500:
+        return f"({t})"  # X - (-1): clearer, and reads back the same
+    return str(t)
+
+
+Operand = Union[Var, Const, Expr]
 
 
 @final
@@ -171,23 +255,46 @@ class Builtin:
     """A built-in condition in a rule body, e.g. ``diff(X, Y)`` or ``N < 3``."""
 
     op: BuiltinOp
-    left: Term
-    right: Term
+    left: "Term | Expr"
+    right: "Term | Expr"
 
     @property
     def is_ground(self) -> bool:
-        return type(self.left) is Const and type(self.right) is Const
+        return not self.variables()
+
+    @property
+    def arithmetic(self) -> bool:
+        """Does it read its operands as integer expressions (``is``, ``=:=``, ``=\\=``, or an operand
+        with an operator)?  Then a non-integer is a type error; plain ``N < 3`` is a comparison of terms."""
+        return self.op in ARITH_OPS or type(self.left) is Expr or type(self.right) is Expr
+
+    def terms(self) -> tuple[Term, ...]:
+        """Its leaf terms (variables and constants, inside expressions too), left to right."""
+        out: list = []
+        for t in (self.left, self.right):
+            if type(t) is Expr:
+                out.extend(t.leaves())
+            else:
+                out.append(t)
+        return tuple(out)
 
     def variables(self) -> tuple[Var, ...]:
         out: dict[Var, None] = {}
         for t in (self.left, self.right):
             if type(t) is Var:
                 out.setdefault(t, None)
+            elif type(t) is Expr:
+                for v in t.variables():
+                    out.setdefault(v, None)
         return tuple(out)
 
     def substitute(self, binding: dict[Var, Const]) -> "Builtin":
-        def s(t: Term) -> Term:
-            return binding.get(t, t) if type(t) is Var else t
+        def s(t):
+            if type(t) is Var:
+                return binding.get(t, t)
+            if type(t) is Expr:
+                return t.substitute(binding)
+            return t
 
         return Builtin(self.op, s(self.left), s(self.right))
 
@@ -244,7 +351,7 @@ class Rule:
         usually a typing mistake, as SWI-Prolog warns."""
         count: dict[Var, int] = {}
         for part in (self.head, *self.body):
-            terms = part.args if type(part) is Literal else (part.left, part.right)  # type: ignore[union-attr]
+            terms = part.args if type(part) is Literal else part.terms()  # type: ignore[union-attr]
             for t in terms:
                 if type(t) is Var:
                     count[t] = count.get(t, 0) + 1
