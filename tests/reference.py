@@ -520,6 +520,168 @@ def ref_answer(prog: RefProgram, lit: Literal, criterion: str = SPECIFICITY) -> 
 
 
 # ---------------------------------------------------------------------------
+# Arithmetic built-ins (Prolog's integer arithmetic, ISO 9.1 / SWI-Prolog)
+# ---------------------------------------------------------------------------
+#
+# Written from the definitions, independently of delp/builtins.py: an expression text is tokenised and
+# evaluated by recursive descent with Prolog's priorities (+ - yfx 500; * // mod yfx 400; unary minus;
+# abs/1, min/2, max/2).  X // Y truncates towards zero (SWI-Prolog's default, toward_zero); X mod Y has
+# the sign of Y (ISO); both raise ZeroDivisionError on Y = 0.  A variable's value comes from ``env``.
+
+
+def _tokens(text: str) -> list[str]:
+    out: list[str] = []
+    i = 0
+    while i < len(text):
+        c = text[i]
+        if c.isspace():
+            i += 1
+        elif text.startswith("//", i):
+            out.append("//")
+            i += 2
+        elif c.isdigit():
+            j = i
+            while j < len(text) and text[j].isdigit():
+                j += 1
+            out.append(text[i:j])
+            i = j
+        elif c.isalpha() or c == "_":
+            j = i
+            while j < len(text) and (text[j].isalnum() or text[j] == "_"):
+                j += 1
+            out.append(text[i:j])
+            i = j
+        else:
+            out.append(c)
+            i += 1
+    return out
+
+
+def ref_eval(text: str, env: dict[str, int]) -> int:
+    """The value of the integer expression ``text`` with the variables of ``env``."""
+    toks = _tokens(text)
+    pos = [0]
+
+    def peek():
+        return toks[pos[0]] if pos[0] < len(toks) else None
+
+    def take():
+        t = toks[pos[0]]
+        pos[0] += 1
+        return t
+
+    def trunc_div(a, b):
+        if b == 0:
+            raise ZeroDivisionError
+        q = abs(a) // abs(b)
+        return q if (a < 0) == (b < 0) else -q
+
+    def mod(a, b):
+        if b == 0:
+            raise ZeroDivisionError
+        return a - b * ((a // b))  # floor division: the remainder has the sign of b
+
+    def primary():
+        t = take()
+        if t == "(":
+            v = additive()
+            assert take() == ")"
+            return v
+        if t == "-":
+            return -primary_unary()
+        if t.isdigit():
+            return int(t)
+        if t in ("abs", "min", "max"):
+            assert take() == "("
+            args = [additive()]
+            while peek() == ",":
+                take()
+                args.append(additive())
+            assert take() == ")"
+            return abs(args[0]) if t == "abs" else min(args) if t == "min" else max(args)
+        return env[t]
+
+    def primary_unary():
+        return primary()
+
+    def multiplicative():
+        v = primary()
+        while peek() in ("*", "//", "mod"):
+            op = take()
+            w = primary()
+            v = v * w if op == "*" else trunc_div(v, w) if op == "//" else mod(v, w)
+        return v
+
+    def additive():
+        v = multiplicative()
+        while peek() in ("+", "-"):
+            op = take()
+            w = multiplicative()
+            v = v + w if op == "+" else v - w
+        return v
+
+    v = additive()
+    assert pos[0] == len(toks), text
+    return v
+
+
+REF_COMPARISONS = {
+    "<": lambda a, b: a < b,
+    "=<": lambda a, b: a <= b,
+    ">": lambda a, b: a > b,
+    ">=": lambda a, b: a >= b,
+    "=:=": lambda a, b: a == b,
+    "=\\=": lambda a, b: a != b,
+}
+
+
+def ref_condition(text: str, env: dict[str, int]) -> bool:
+    """A comparison ``L op R`` of two integer expressions (all values here are integers, so the plain
+    comparison of terms and the comparison of values coincide)."""
+    for op in ("=:=", "=\\=", "=<", ">=", "<", ">"):
+        if f" {op} " in text:
+            left, right = text.split(f" {op} ")
+            return REF_COMPARISONS[op](ref_eval(left, env), ref_eval(right, env))
+    raise ValueError(text)
+
+
+def ref_instantiate(facts: Iterable[Literal], rules: Iterable[tuple]) -> RefProgram:
+    """The ground program of a schematic program with arithmetic, by brute force: each rule is
+    ``(head, arrow, body, expr, conditions)`` with ``body`` a literal over the variable X (``"n(X)"``,
+    ``"~p(X)"``), ``expr`` the text bound to Y by ``Y is expr`` (or None) and ``head`` a literal over Y
+    (or nullary).  Instances are made for every literal with a defeasible derivation (from the facts
+    through all rules, to a fixpoint), X its integer, Y = ref_eval(expr), when every condition holds;
+    the ground rule keeps the body literal only (true built-ins are truths of the language)."""
+    facts = frozenset(facts)
+    rules = list(rules)
+    derived = set(facts)
+    instances: dict[tuple, None] = {}
+    changed = True
+    while changed:
+        changed = False
+        for i, (head, arrow, body, expr, conds) in enumerate(rules):
+            prefix = body[: body.index("(") + 1]
+            for lit in sorted(derived):
+                if not lit.startswith(prefix):
+                    continue
+                env = {"X": int(lit[len(prefix):-1])}
+                if expr is not None:
+                    env["Y"] = ref_eval(expr, env)
+                if not all(ref_condition(c, env) for c in conds):
+                    continue
+                h = head.replace("Y", str(env.get("Y", "")))
+                key = (arrow, h, lit)
+                if key not in instances:
+                    instances[key] = None
+                if h not in derived:
+                    derived.add(h)
+                    changed = True
+    strict = [(h, (b,)) for (a, h, b) in instances if a == "<-"]
+    defeasible = [(h, (b,)) for (a, h, b) in instances if a == "-<"]
+    return RefProgram(facts, tuple(strict), tuple(defeasible))
+
+
+# ---------------------------------------------------------------------------
 # Rendering as delp source text
 # ---------------------------------------------------------------------------
 

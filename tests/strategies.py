@@ -129,3 +129,61 @@ def alike_programs(draw, max_constants=5):
     lines.append("c -< t.")  # c is always in the language
     queries = ["c"] + [f"p({k})" for k in ks] + [f"q({a}, {b})" for a in ks for b in ks]
     return " ".join(dict.fromkeys(lines)), draw(st.permutations(queries))
+
+
+# --- arithmetic -------------------------------------------------------------------------------------
+@st.composite
+def expressions(draw, variables=("X",), depth=3):
+    """The text of a random integer expression over ``variables`` and small integers, with + - * // mod
+    abs min max, unary minus and parentheses; a divisor is a non-zero constant (no division by zero)."""
+    if depth == 0 or draw(st.integers(0, 3)) == 0:
+        if draw(st.booleans()):
+            return draw(st.sampled_from(variables))
+        return str(draw(st.integers(0, 5)))
+    kind = draw(st.sampled_from(["+", "-", "*", "//", "mod", "abs", "min", "max", "neg", "paren"]))
+    sub = expressions(variables, depth - 1)
+    if kind in ("//", "mod"):
+        return f"{draw(sub)} {kind} {draw(st.sampled_from(['2', '3', '(-2)', '5']))}"
+    if kind in ("+", "-", "*"):
+        return f"{draw(sub)} {kind} {draw(sub)}"
+    if kind == "abs":
+        return f"abs({draw(sub)})"
+    if kind in ("min", "max"):
+        return f"{kind}({draw(sub)}, {draw(sub)})"
+    if kind == "neg":
+        return f"-({draw(sub)})"
+    return f"({draw(sub)})"
+
+
+@st.composite
+def arith_programs(draw):
+    """Programs over integers for the reference (`reference.ref_instantiate`): facts n(i), i in 0..4;
+    rules ``H(Y) -< B(X), Y is E, C...`` (or ``<-``) with B one of n, p, q, ~p, ~q and H one of p, q, ~p,
+    ~q, or a nullary c / ~c without ``is``; conditions C compare expressions over X (and Y), and
+    ``Y >= 0, Y =< 6`` keeps the integers finite.  Returns (text, facts, rules, queries)."""
+    facts = [f"n({i})" for i in range(5) if draw(st.integers(0, 2))]
+    if not facts:
+        facts = ["n(0)"]
+    rules = []
+    for _ in range(draw(st.integers(1, 5))):
+        body = draw(st.sampled_from(["n(X)", "n(X)", "p(X)", "q(X)", "~p(X)", "~q(X)"]))
+        arrow = draw(st.sampled_from(["-<", "-<", "-<", "<-"]))
+        if draw(st.integers(0, 3)) == 0:
+            head = draw(st.sampled_from(["c", "~c"]))
+            expr, names = None, ("X",)
+        else:
+            head = draw(st.sampled_from(["p(Y)", "q(Y)", "~p(Y)", "~q(Y)"]))
+            expr, names = draw(expressions(("X",))), ("X", "Y")
+        conds = []
+        for _ in range(draw(st.integers(0, 2))):
+            op = draw(st.sampled_from(["<", "=<", ">", ">=", "=:=", "=\\="]))
+            conds.append(f"{draw(expressions(names, 2))} {op} {draw(expressions(names, 1))}")
+        if expr is not None:
+            conds += ["Y >= 0", "Y =< 6"]
+        rules.append((head, arrow, body, expr, conds))
+    lines = [f"{f}." for f in facts]
+    for head, arrow, body, expr, conds in rules:
+        items = [body] + ([f"Y is {expr}"] if expr is not None else []) + conds
+        lines.append(f"{head} {arrow} {', '.join(items)}.")
+    queries = ["c", "~c"] + [f"{s}{p}({i})" for p in ("p", "q") for s in ("", "~") for i in range(7)]
+    return "\n".join(lines), facts, rules, queries
