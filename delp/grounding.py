@@ -6,7 +6,8 @@ body is not contained in F can take part in no derivation, so it is never built;
 and it is exact.  Variables bound by no body literal (rule (31) of the paper: ``O``) range over the
 Herbrand universe: every constant of the program.  Built-ins are evaluated as soon as their variables are
 bound; a true ground built-in is dropped from the body used for reasoning (it is a truth of the language)
-but kept in the rule's display form.
+but kept in the rule's display form.  ``X is E`` binds X once E's variables are bound (`_Plan._arith_plan`
+orders the arithmetic built-ins by their dependencies), so X does not range over the universe.
 
 The result is a `GroundProgram`: literals interned as integers (with their complements), rules as
 `GroundRule` with integer heads and bodies, and indexes by head and by body literal.

@@ -9,10 +9,10 @@ from click.testing import CliRunner
 from hypothesis import HealthCheck, given, settings
 
 from cli.main import cli
-from delp import BudgetExceeded, ContradictoryStrictPart, EvaluationError, Literal, Program, ProgramError, Reasoner
+from delp import BudgetExceeded, ContradictoryStrictPart, EvaluationError, Program, ProgramError, Reasoner
 from delp.budget import Budget
-from reference import ref_answer, ref_eval, ref_instantiate, ref_literals, pi_consistent
-from strategies import arith_programs, expressions
+from reference import ref_eval
+from strategies import expressions
 
 MODES = ("full", "demand", "auto")
 
@@ -270,21 +270,12 @@ def test_is_agrees_with_the_reference_evaluator(expr):
     assert got == {(x, ref_eval(expr, {"X": x})) for x in range(-3, 4)}
 
 
-@SOME
-@given(arith_programs())
-def test_answers_agree_with_the_reference_on_arithmetic_programs(prog):
-    text, facts, rules, queries = prog
-    ref = ref_instantiate(facts, rules)
-    if not pi_consistent(ref):
-        for grounding in ("full", "demand"):
-            with pytest.raises(ContradictoryStrictPart):
-                Reasoner(Program.from_text(text), grounding=grounding)
-        return
-    lits = ref_literals(ref)
-    for grounding in ("full", "demand"):
-        r = Reasoner(Program.from_text(text), grounding=grounding)
-        for q in lits:
-            assert r.query(q).status.value == ref_answer(ref, q), (grounding, q)
-        for q in queries:
-            if q not in lits:  # in no rule of the ground program: no argument either way
-                assert r.query(q).status.value in ("UNKNOWN", "UNDECIDED"), (grounding, q)
+@pytest.mark.parametrize("grounding", MODES)
+def test_the_consistency_check_follows_derived_integers(grounding):
+    # Π: q(0), q(N1) <- q(N), N < 3, N1 is N + 1 derives q(1), q(2), q(3) (N = 2 is the last with N < 3).
+    # With the fact ~q(3), Π derives q(3) and ~q(3): contradictory, refused.  With ~q(4) it is not
+    # (q(4) would need N = 3, and 3 < 3 is false): ~q(4) is then a fact, YES, and q(3) YES.
+    rules = "q(0). q(N1) <- q(N), N < 3, N1 is N + 1."
+    with pytest.raises(ContradictoryStrictPart):
+        Reasoner(Program.from_text(rules + " ~q(3)."), grounding=grounding)
+    assert answers(rules + " ~q(4).", ["~q(4)", "q(3)"], grounding) == {"~q(4)": "YES", "q(3)": "YES"}

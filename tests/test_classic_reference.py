@@ -16,7 +16,9 @@ a query asks about such an atom (UNDECIDED rather than UNKNOWN).
 To make sure a hand grounding is faithful to its file, ``test_hand_grounding_
 matches_file`` grounds the file naively (every variable over every constant)
 with the tiny parser below -- which only understands the plain subset of the
-syntax these files use -- and checks that the hand rules are genuine instances
+syntax these files use, and arithmetic built-ins, evaluated with the reference's
+own evaluator (a variable bound by ``is`` takes its value, not every constant)
+-- and checks that the hand rules are genuine instances
 and that no relevant instance is missing.
 """
 
@@ -35,6 +37,8 @@ from reference import (
     defeasibly_derivable_literals,
     pi_consistent,
     ref_answer,
+    ref_condition,
+    ref_eval,
     transitive_closure,
 )
 
@@ -134,6 +138,46 @@ def _subst(lit: str, sub: dict[str, str]) -> str:
     return lit[: m.start()] + "(" + args + ")"
 
 
+_LITERAL = re.compile(r"~?[a-z]\w*(\(.*\))?")
+_IS = re.compile(r"([A-Z_]\w*)is(.+)")
+_COMPARISONS = ("=:=", "=\\=", "=<", ">=", "<", ">")
+
+
+def _is_builtin(item: str) -> bool:
+    """An arithmetic built-in (the only built-ins of the classic files): ``Cis2*D//10``, ``L>=20``."""
+    return not _LITERAL.fullmatch(item)
+
+
+def _evaluate(builtins: list[str], sub: dict[str, str]) -> dict[str, str] | None:
+    """The substitution extended by the ``is`` built-ins (evaluated with the reference's `ref_eval`, in
+    an order where their variables are bound), or None if a comparison is false or a built-in meets a
+    symbol (not an instance: a variable ranging over every constant meets symbols)."""
+    env = {v: int(x) for v, x in sub.items() if re.fullmatch(r"-?\d+", x)}
+    if len(env) < len(sub) and any(v in b for b in builtins for v in sub if v not in env):
+        return None
+    todo = list(builtins)
+    waiting = 0  # built-ins put back in a row (no progress: an unbound variable)
+    while todo and waiting <= len(todo):
+        b = todo.pop(0)
+        m = _IS.fullmatch(b)
+        try:
+            if m:
+                env[m.group(1)] = ref_eval(m.group(2), env)
+                waiting = 0
+                continue
+            op = next(o for o in _COMPARISONS if o in b)
+            left, right = b.split(op, 1)
+            if not ref_condition(f"{left} {op} {right}", env):
+                return None
+            waiting = 0
+        except KeyError:  # a variable an `is` later in the list binds
+            todo.append(b)
+            waiting += 1
+    if todo:
+        return None
+    return {**sub, **{v: str(x) for v, x in env.items()}}
+
+
 def naive_grounding(text: str):
     """All ground instances of the file's rules over its constants.
 
@@ -145,10 +189,17 @@ def naive_grounding(text: str):
     constants = sorted({t for lit in lits for t in _terms(lit) if not _is_var(t)})
 
     def instances(rule):
-        head, body = rule
-        variables = sorted({t for lit in (head,) + body for t in _terms(lit) if _is_var(t)})
+        head, all_body = rule
+        body = tuple(b for b in all_body if not _is_builtin(b))
+        builtins = [b for b in all_body if _is_builtin(b)]
+        bound_by_is = {m.group(1) for b in builtins if (m := _IS.fullmatch(b))}
+        variables = sorted({t for lit in (head,) + body for t in _terms(lit) if _is_var(t)} - bound_by_is)
         for values in itertools.product(constants, repeat=len(variables)):
             sub = dict(zip(variables, values))
+            if builtins:
+                sub = _evaluate(builtins, sub)
+                if sub is None:
+                    continue
             yield (_subst(head, sub), tuple(_subst(b, sub) for b in body))
 
     ground_strict = {inst for rule in strict for inst in instances(rule)}
@@ -161,6 +212,24 @@ def naive_grounding(text: str):
 # ---------------------------------------------------------------------------
 
 HAND: dict[str, RefProgram] = {
+    # built-ins evaluated by hand (true ones dropped from the bodies); low(r3) -< battery(r3, 15) is an
+    # irrelevant instance (15 + 5 < 25 holds, battery(r3, 15) is underivable) kept for the atom low(r3)
+    "robots_battery.delp": ground_text(
+        """
+        battery(r1, 80). battery(r2, 15). battery(r3, 35).
+        dist(r1, box1, 120). dist(r2, box1, 40). dist(r3, box1, 300).
+        choose(r1) -< battery(r1, 80).
+        choose(r3) -< battery(r3, 35).
+        ~choose(r2) -< battery(r2, 15).
+        choose(r2) -< battery(r2, 15), dist(r2, box1, 40).
+        ~choose(r3) -< battery(r3, 35), dist(r3, box1, 300).
+        need(r1, 24) -< dist(r1, box1, 120).
+        need(r2, 8) -< dist(r2, box1, 40).
+        need(r3, 60) -< dist(r3, box1, 300).
+        low(r2) -< battery(r2, 15).
+        low(r3) -< battery(r3, 15).
+        """
+    ),
     "birds.delp": ground_text(
         """
         bird(tweety). penguin(opus). chicken(tina). scared(tina). chicken(henny).

@@ -7,7 +7,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from delp import ContradictoryStrictPart, Program, Reasoner, Status
-from strategies import all_literals, clauses
+from strategies import all_literals, arith_programs, clauses
 
 SETTINGS = settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
@@ -82,4 +82,11 @@ def test_answers_do_not_depend_on_the_order_of_rules_or_body_literals(cls, rnd):
 @given(clauses())
 def test_print_then_parse_is_the_identity(cls):
     p = Program.from_text("\n".join(cls))
+    assert Program.from_text(str(p)) == p
+
+
+@SETTINGS
+@given(arith_programs())
+def test_print_then_parse_is_the_identity_with_arithmetic(prog):
+    p = Program.from_text(prog[0])
     assert Program.from_text(str(p)) == p

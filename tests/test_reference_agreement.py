@@ -101,3 +101,34 @@ def test_answers_agree_on_dense_programs(prog):
     r = engine(prog, "specificity")
     for lit in ref_literals(prog):
         assert r.query(lit).status.value == ref_answer(prog, lit, SPECIFICITY), lit
+
+
+# --- arithmetic (issue 18) ---------------------------------------------------------------------------
+import pytest  # noqa: E402
+
+from delp import ContradictoryStrictPart  # noqa: E402
+from reference import ref_instantiate  # noqa: E402
+from strategies import arith_programs  # noqa: E402
+
+
+@SOME
+@given(arith_programs())
+def test_answers_agree_with_the_reference_on_arithmetic_programs(prog):
+    """Programs over integers with is and comparisons of expressions: the reference instantiates them by
+    brute force with its own evaluator (`reference.ref_instantiate`); both groundings answer as it does on
+    every literal of its ground program, and a literal outside it has no answer YES or NO."""
+    text, facts, rules, queries = prog
+    ref = ref_instantiate(facts, rules)
+    if not pi_consistent(ref):
+        for grounding in ("full", "demand"):
+            with pytest.raises(ContradictoryStrictPart):
+                Reasoner(Program.from_text(text), grounding=grounding)
+        return
+    lits = ref_literals(ref)
+    for grounding in ("full", "demand"):
+        r = Reasoner(Program.from_text(text), grounding=grounding)
+        for q in lits:
+            assert r.query(q).status.value == ref_answer(ref, q), (grounding, q)
+        for q in queries:
+            if q not in lits:  # in no rule of the ground program: no argument either way
+                assert r.query(q).status.value in ("UNKNOWN", "UNDECIDED"), (grounding, q)
