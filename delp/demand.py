@@ -648,7 +648,7 @@ class DemandGrounder:
         """Bind the slots no body literal binds (over the Herbrand universe) and test the last built-ins."""
         last = c.checks[-1]
         free = c.free
-        if c.rule.arith and last:
+        if last and c.rule.arith:
             self._complete_arith(c, binding, last, free)
             return
         if not free:
