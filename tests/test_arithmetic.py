@@ -279,3 +279,13 @@ def test_the_consistency_check_follows_derived_integers(grounding):
     with pytest.raises(ContradictoryStrictPart):
         Reasoner(Program.from_text(rules + " ~q(3)."), grounding=grounding)
     assert answers(rules + " ~q(4).", ["~q(4)", "q(3)"], grounding) == {"~q(4)": "YES", "q(3)": "YES"}
+
+
+def test_after_an_evaluation_error_on_demand_the_reasoner_answers_other_queries():
+    # on demand, r(0)'s cone reaches Q is 1 mod 0: an error for that query; ok's cone does not: YES
+    r = Reasoner(Program.from_text("d(1, 0). r(Q) -< d(N, D), Q is N mod D. ok."), grounding="demand")
+    with pytest.raises(EvaluationError):
+        r.query("r(0)")
+    assert r.query("ok").status.value == "YES"
+    with pytest.raises(EvaluationError):  # and the same error again, not a half-built cone
+        r.query("r(0)")
