@@ -4,6 +4,8 @@ docs/semantics.md, Arithmetic), with the reasoning next to each."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 from click.testing import CliRunner
 from hypothesis import HealthCheck, given, settings
@@ -289,3 +291,15 @@ def test_after_an_evaluation_error_on_demand_the_reasoner_answers_other_queries(
     assert r.query("ok").status.value == "YES"
     with pytest.raises(EvaluationError):  # and the same error again, not a half-built cone
         r.query("r(0)")
+
+
+def test_full_and_demand_grounding_explain_arithmetic_alike():
+    # the golden program's explanations (ground rules with their built-ins as written, values put in)
+    # are the same text whichever grounding built them
+    f = str(Path(__file__).resolve().parent.parent / "programs" / "classic" / "robots_battery.delp")
+    queries = ["choose(r2)", "~choose(r3)", "need(r3, 60)", "low(r3)"]
+    out = {
+        g: CliRunner().invoke(cli, ["query", f, *queries, "--explain", "--grounding", g]).output for g in ("full", "demand")
+    }
+    assert out["full"] == out["demand"]
+    assert "~choose(r3) -< battery(r3, 35), dist(r3, box1, 300), 60 is 2 * 300 // 10," in out["full"]
