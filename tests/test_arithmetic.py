@@ -10,7 +10,7 @@ import pytest
 from click.testing import CliRunner
 from hypothesis import HealthCheck, given, settings
 
-from cli.main import cli
+from delp.cli.main import cli
 from delp import BudgetExceeded, ContradictoryStrictPart, EvaluationError, Program, ProgramError, Reasoner
 from delp.budget import Budget
 from reference import ref_eval
