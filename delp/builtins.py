@@ -83,7 +83,9 @@ def _mod(a: int, b: int) -> int:  # the sign of the divisor, as Prolog's mod
 def _mul(a: int, b: int) -> int:
     if a.bit_length() + b.bit_length() > MAX_INTEGER_BITS + 1:
         raise BudgetExceeded(
-            "bits in an integer", MAX_INTEGER_BITS, "an arithmetic product grows without bound; bound it with a comparison"
+            "bits in an integer",
+            MAX_INTEGER_BITS,
+            "an arithmetic product grows without bound; bound it with a comparison",
         )
     return a * b
 
@@ -134,6 +136,10 @@ _COMPARE: dict[BuiltinOp, Callable[[int, int], bool]] = {
 }
 
 
+def _operand_vars(t) -> tuple[Var, ...]:
+    return t.variables() if type(t) is Expr else (t,) if type(t) is Var else ()
+
+
 def arithmetic_order(rule: Rule) -> tuple[set[Var], list[tuple[Builtin, Var]]]:
     """The variables of ``rule``'s body literals and, in order, the ``is`` built-ins that bind a variable
     once the expression's variables are bound (by the literals or an earlier ``is``)."""
@@ -149,7 +155,7 @@ def arithmetic_order(rule: Rule) -> tuple[set[Var], list[tuple[Builtin, Var]]]:
         for b in list(todo):
             if b.left in bound:
                 todo.remove(b)
-            elif set(b.right.variables() if type(b.right) is Expr else [b.right] if type(b.right) is Var else []) <= bound:
+            elif set(_operand_vars(b.right)) <= bound:
                 bound.add(b.left)  # type: ignore[arg-type]
                 binders.append((b, b.left))  # type: ignore[arg-type]
                 todo.remove(b)
@@ -199,7 +205,7 @@ class Arith:
         self.left = compile_operand(b.left, slot)
         self.right = compile_operand(b.right, slot)
         if self.is_:
-            vs = (b.right,) if type(b.right) is Var else (b.right.variables() if type(b.right) is Expr else ())
+            vs = _operand_vars(b.right)
         else:
             vs = b.variables()
         self.needs = frozenset(slot(v) for v in vs)

@@ -43,8 +43,8 @@ in ``pref(box1, _)`` — and each call seeds every rule whose head unifies with 
 right (each body literal becomes a call with the bindings known so far), semi-naively over the growing set
 F.  Variables bound by no body literal (rule (31): ``O``) take the value the call gives them, and range
 over the Herbrand universe only when the call leaves them open.  A slot bound by ``X is E`` (once E's
-slots are bound, `take_ready`) is bound from then on, and never ranges over the universe.  Ground facts are an indexed table, not
-rules.  No recursion: a chain of 100 000 rules is an iteration.
+slots are bound, `take_ready`) is bound from then on, and never ranges over the universe.  Ground facts
+are an indexed table, not rules.  No recursion: a chain of 100 000 rules is an iteration.
 """
 
 from __future__ import annotations

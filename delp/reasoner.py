@@ -212,7 +212,9 @@ class Reasoner:
         program that full and demand grounding share (on demand, after grounding the literal's cone).  A
         literal with a symbol the program does not have is never in the language."""
         known = self._constants
-        if not lit.is_ground or any(a not in known and type(a.value) is not int for a in lit.args):  # type: ignore[union-attr]
+        if not lit.is_ground:
+            return False
+        if any(a not in known and type(a.value) is not int for a in lit.args):  # type: ignore[union-attr]
             return False
         if self._grounder is not None:
             self.meter.start_query()

@@ -17,7 +17,9 @@ from lark import Lark, Token, Transformer
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
 
 from .errors import DelpError, DelpSyntaxError, ProgramError
-from .terms import ANONYMOUS, FUNCTIONS, Builtin, BuiltinOp, Const, Expr, Literal, Position, Priority, Rule, RuleKind, Var
+from .terms import (
+    ANONYMOUS, FUNCTIONS, Builtin, BuiltinOp, Const, Expr, Literal, Position, Priority, Rule, RuleKind, Var,
+)
 
 _CMP = {
     "=:=": BuiltinOp.AEQ,
@@ -296,7 +298,9 @@ def _operand(item: _Located):
     spec = FUNCTIONS.get(v.name)
     if spec is None or spec[2] or v.name == "neg" or spec[0] != len(v.args):
         known = "abs/1, min/2, max/2 and the operators + - * // mod"
-        raise ProgramError(f"unknown arithmetic function {v.name}/{len(v.args)}", item.position, hint=f"the functions are {known}")
+        raise ProgramError(
+            f"unknown arithmetic function {v.name}/{len(v.args)}", item.position, hint=f"the functions are {known}"
+        )
     return Expr(v.name, tuple(_operand(a) for a in v.args))
 
 

@@ -218,7 +218,10 @@ class Expr:
         return tuple(out)
 
     def substitute(self, binding: dict) -> "Expr":
-        return Expr(self.op, tuple(a.substitute(binding) if type(a) is Expr else binding.get(a, a) if type(a) is Var else a for a in self.args))
+        return Expr(
+            self.op,
+            tuple(a.substitute(binding) if type(a) is Expr else binding.get(a, a) if type(a) is Var else a for a in self.args),
+        )
 
     @property
     def precedence(self) -> int:
