@@ -8,6 +8,7 @@ The grammar is package data (``grammar.lark``).  `parse_statements` turns one te
 from __future__ import annotations
 
 import functools
+import re
 import os
 import threading
 from dataclasses import dataclass
@@ -432,6 +433,8 @@ def _run(text: str, source: str, start: str, tick: Callable[[], None] | None = N
             build.tick = None
 
 
+_NOT_BEFORE = re.compile(r"\bnot[ \t]+\Z")  # the word `not` just before a token (LIDIA's default negation)
+
 _KINDS = {"NAME": "name", "VAR": "variable", "INT": "integer", "STRING": "string", "AT_LABEL": "label"}
 
 
@@ -496,6 +499,18 @@ def _syntax_error(e: UnexpectedInput, text: str, source: str, start: str) -> Del
             hint = "is a ')' missing?"
         elif tok.type == "DOT" and start == "start":
             hint = "a rule body cannot be empty: write 'true' for a presumption ('p -< true.')"
+        start_pos = getattr(tok, "start_pos", None)
+        if tok.type in ("NAME", "NEG", "TRUE") and isinstance(start_pos, int) and _NOT_BEFORE.search(text, 0, start_pos):
+            # `not ab(X)`: LIDIA's default negation, which delp does not read yet
+            msg = f"default negation is not supported: 'not' before {_describe(tok)}"
+            expected = []
+            hint = ("delp reads strong negation (~L) but not default negation yet; an exception can be written as "
+                    "a defeasible rule for the complement (e.g. ~fly(X) -< ab(X).), which defeats the general rule "
+                    "where it is more specific")
+            tok_col = (tok.column or 1) - len(_NOT_BEFORE.search(text, 0, start_pos).group(0))  # type: ignore[union-attr]
+            if tok.line is not None:
+                line_text = lines[tok.line - 1] if 0 < tok.line <= len(lines) else ""
+                return DelpSyntaxError(msg, Position(source, tok.line, max(tok_col, 1)), line_text, expected, hint)
         if tok.type != "$END" and tok.line is not None:
             pos = Position(source, tok.line, tok.column)
             line_text = lines[tok.line - 1] if 0 < tok.line <= len(lines) else ""

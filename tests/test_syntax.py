@@ -187,3 +187,18 @@ def test_the_cache_can_be_turned_off(tmp_path):
     r = _run_with_cache(tmp_path, {"DELP_NO_PARSER_CACHE": "1"})
     assert r.returncode == 0 and r.stdout.strip() == "True"
     assert not (tmp_path / "delp").exists()
+
+
+@pytest.mark.parametrize("text, column", [("fly(X) -< bird(X), not ab(X).", 20), ("p -< not ~q.", 6), ("p -< not  true.", 6)])
+def test_default_negation_is_refused_with_its_position_and_a_hint(text, column):
+    # LIDIA's `not L` (default negation) is not read yet: a clear error at the `not`, never a silent reading
+    # and never the generic "unexpected name"
+    with pytest.raises(DelpSyntaxError) as e:
+        parse_statements(text, "f.delp")
+    assert e.value.position.column == column and "default negation is not supported" in e.value.message
+    assert "~" in e.value.hint
+
+
+def test_a_predicate_named_not_is_still_a_predicate():
+    (fact, rule) = parse_statements("not(a). p -< not(a).")
+    assert str(fact) == "not(a)." and str(rule) == "p -< not(a)."
