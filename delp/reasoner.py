@@ -456,10 +456,14 @@ class Reasoner:
                     continue  # p(X, X) and p(a, b)
                 binding = {v: Const(values[where[0]]) for v, where in slots.items()}
                 inst = lit.substitute(binding)
-                if all(c in self._constants for c in binding.values()):
-                    found.setdefault(tuple(natural_key(binding[v]) for v in vars_), inst)
-        listed = [found[k] for k in sorted(found)]
-        return Instances(listed, total - len(listed), Status.UNDECIDED)
+                written = all(c in self._constants for c in binding.values())
+                # an integer made by `is` belongs to the language as derived (`in_language`): listed too,
+                # though it is not one of the |constants|^variables instances counted
+                if written or (self._arith and all(c in self._constants or type(c.value) is int
+                                                   for c in binding.values())):
+                    found.setdefault(tuple(natural_key(binding[v]) for v in vars_), (inst, written))
+        listed = [found[k][0] for k in sorted(found)]
+        return Instances(listed, total - sum(1 for _, w in found.values() if w), Status.UNDECIDED)
 
     def _f_literals(self, key: tuple, pattern: tuple) -> list[tuple]:
         """The argument values of the literals of F with ``key`` (raw values): with demand grounding,

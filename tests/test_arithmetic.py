@@ -303,3 +303,17 @@ def test_full_and_demand_grounding_explain_arithmetic_alike():
     }
     assert out["full"] == out["demand"]
     assert "~choose(r3) -< battery(r3, 35), dist(r3, box1, 300), 60 is 2 * 300 // 10," in out["full"]
+
+
+def test_a_query_with_variables_lists_the_derived_integers():
+    # count(0) and count(N + 1) while N < 5: count(0..5) have arguments (YES), 2, 3 and 4 made by `is`
+    # (derived integers are in the language as derived); of the instances over the written constants
+    # 0, 5, 1 and a, only count(a) has no argument on either side
+    from delp import Program, Reasoner
+
+    for grounding in ("full", "demand"):
+        r = Reasoner(Program.from_text("count(0). count(N1) -< count(N), N < 5, N1 is N + 1. k(a)."), grounding=grounding)
+        listed, others, status = r.instances_with_arguments("count(X)")
+        assert [str(l) for l in listed] == [f"count({i})" for i in range(6)]
+        assert (others, status.value) == (1, "UNDECIDED")
+        assert all(r.status(l).value == "YES" for l in listed)
