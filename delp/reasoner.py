@@ -446,7 +446,7 @@ class Reasoner:
         for i, a in enumerate(lit.args):
             if type(a) is Var:
                 slots.setdefault(a, []).append(i)
-        found: dict[tuple, Literal] = {}
+        found: dict[tuple, tuple[Literal, bool]] = {}  # order key -> (instance, over written constants)
         for negated in (lit.negated, not lit.negated):
             key = (lit.predicate, lit.arity, negated)
             for values in self._f_literals(key, pattern):
