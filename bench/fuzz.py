@@ -43,9 +43,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests"))
 
-from delp import Budget, BudgetExceeded, DelpError, Program, Reasoner  # noqa: E402
+from delp import BudgetExceeded, DelpError, Program, Reasoner  # noqa: E402
 from delp.source import decode  # noqa: E402
 from strategies import (  # noqa: E402  (plain builders; hypothesis is not used here)
+    HOSTILE_BUDGET,
+    HOSTILE_CLI_BUDGET,
     BAD_UTF8,
     HOSTILE_TOKENS,
     INVISIBLE,
@@ -61,10 +63,8 @@ from strategies import (  # noqa: E402  (plain builders; hypothesis is not used 
     many_head_variables,
 )
 
-BUDGET = Budget(max_ground_rules=20_000, max_arguments=5_000, max_candidates=50_000, max_tree_nodes=5_000,
-                max_activation_sets=5_000, seconds=5, max_memory_mb=512)
-CLI_BUDGET = ["--max-ground-rules", "20000", "--max-arguments", "5000", "--max-candidates", "50000",
-              "--max-tree-nodes", "5000", "--max-activation-sets", "5000", "--max-seconds", "5", "--max-memory", "512"]
+BUDGET = HOSTILE_BUDGET
+CLI_BUDGET = HOSTILE_CLI_BUDGET
 MEMORY_MARGIN_MB = 64  # what may be allocated between two reads of the memory budget, and the slack of RSS
 HANG_SECONDS = 120  # a run this long (in process or through the command line) is a hang
 OVERRUN = 3  # a run longer than OVERRUN * seconds + 2 (without BudgetExceeded) overran the time budget
@@ -438,7 +438,10 @@ def through_cli(case: Case, file: Path | None, st: Stats) -> list[str]:
     if case.expect_code is not None and code != case.expect_code and code in (0, 1, 2, 3):
         bad.append(f"cli exit {code}, expected {case.expect_code}: {err.strip().splitlines()[0] if err.strip() else ''}")
     limit = float(dict(zip(case.cli_args[::2], case.cli_args[1::2])).get("--max-memory", 512))
-    if peak and CLI_BASE_KB and (peak - CLI_BASE_KB[0]) / 1024 > limit + MEMORY_MARGIN_MB / 4:
+    # the memory budget bounds each phase (parsing, loading, each query) by its own growth, and what a
+    # phase builds stays: a whole run may grow by (2 + queries) budgets (docs/cli.md)
+    phases = 2 + len(case.queries[:1])  # the command line asks the first query only
+    if peak and CLI_BASE_KB and (peak - CLI_BASE_KB[0]) / 1024 > phases * limit + MEMORY_MARGIN_MB / 4:
         bad.append(f"cli memory: peak {peak / 1024:.0f} MiB, {(peak - CLI_BASE_KB[0]) / 1024:.0f} MiB over a "
                    f"startup of {CLI_BASE_KB[0] / 1024:.0f} MiB, under --max-memory {limit:g}")
     return bad

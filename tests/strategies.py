@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from hypothesis import strategies as st
 
+from delp import Budget
+
 ATOMS = ["p", "q", "r", "s", "t"]
 
 
@@ -132,6 +134,12 @@ def alike_programs(draw, max_constants=5):
 
 
 # --- hostile inputs (tests/test_hostile.py, bench/fuzz.py) --------------------------------------------
+# The budgets both run hostile inputs under: in process, and the same as command-line options.
+HOSTILE_BUDGET = Budget(max_ground_rules=20_000, max_arguments=5_000, max_candidates=50_000, max_tree_nodes=5_000,
+                        max_activation_sets=5_000, seconds=5, max_memory_mb=512)
+HOSTILE_CLI_BUDGET = ["--max-ground-rules", "20000", "--max-arguments", "5000", "--max-candidates", "50000",
+                      "--max-tree-nodes", "5000", "--max-activation-sets", "5000", "--max-seconds", "5",
+                      "--max-memory", "512"]
 # Plain builders, each a function of a few sizes, so that the hypothesis strategies below and the seeded
 # campaign of bench/fuzz.py (random.Random, no hypothesis) build the same classes of input.
 

@@ -31,6 +31,8 @@ from delp import Budget, BudgetExceeded, ContradictoryStrictPart, DelpError, Pro
 from delp.source import InputCap, InputTooLarge, decode, read_stdin
 from helpers import PROGRAMS
 from strategies import (
+    HOSTILE_BUDGET,
+    HOSTILE_CLI_BUDGET,
     BAD_UTF8,
     HOSTILE_TOKENS,
     bad_utf8,
@@ -46,10 +48,8 @@ from strategies import (
     many_head_variables,
 )
 
-BUDGET = Budget(max_ground_rules=20_000, max_arguments=5_000, max_candidates=50_000, max_tree_nodes=5_000,
-                max_activation_sets=5_000, seconds=5, max_memory_mb=512)
-CLI_BUDGET = ["--max-ground-rules", "20000", "--max-arguments", "5000", "--max-candidates", "50000",
-              "--max-tree-nodes", "5000", "--max-activation-sets", "5000", "--max-seconds", "5", "--max-memory", "512"]
+BUDGET = HOSTILE_BUDGET
+CLI_BUDGET = HOSTILE_CLI_BUDGET
 CLI_TIMEOUT = 60  # seconds: far above any run under CLI_BUDGET; reached only by a regression (a hang)
 HOSTILE = settings(max_examples=25, deadline=None, derandomize=True, database=None,
                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much])

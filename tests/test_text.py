@@ -3,38 +3,14 @@
 
 from __future__ import annotations
 
-import io
 import re
-from pathlib import Path
 
 import pytest
-from click.testing import CliRunner
-from rich.console import Console
 
 from delp import Program, Reasoner
 from delp.cli import present
-from delp.cli.main import cli
-
-ROOT = Path(__file__).resolve().parent.parent
-PAPER = ROOT / "programs" / "paper"
-CLASSIC = ROOT / "programs" / "classic"
-ENV = {"NO_COLOR": "1", "FORCE_COLOR": None, "TTY_COMPATIBLE": None, "COLUMNS": None}
-
-
-def run(args, env=ENV, charset="utf-8") -> str:
-    result = CliRunner(env=env, charset=charset).invoke(cli, [str(a) for a in args], catch_exceptions=False)
-    assert result.exit_code == 0, result.output
-    return result.output
-
-
-def render(renderable, width=100) -> str:
-    buf = io.StringIO()
-    Console(file=buf, width=width, color_system=None, highlight=False, force_terminal=False).print(renderable)
-    return buf.getvalue()
-
-
-def _names_defined(text: str) -> dict[str, str]:
-    return dict(re.findall(r"^  (A\d+) for (.+?)(?::| \(concluded)", text, re.M))
+from present_helpers import CLASSIC, PAPER, render, run
+from present_helpers import names_defined as _names_defined
 
 
 # --- wrapping -------------------------------------------------------------------------------------------
