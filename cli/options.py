@@ -29,7 +29,7 @@ class Limits:
 _OPTIONS: list[tuple[str, str, Any, str]] = [
     # (option, Budget field or "input", click type, help)
     ("--max-seconds", "seconds", click.FloatRange(min=0, min_open=True),
-     "Wall-clock seconds for loading, and for each query ('inf': none)."),
+     "Wall-clock seconds for parsing, for loading, and for each query ('inf': none)."),
     ("--max-tree-nodes", "max_tree_nodes", click.IntRange(min=1), "Dialectical-tree nodes per query."),
     ("--max-arguments", "max_arguments", click.IntRange(min=1),
      "Arguments built in all (the arguments of the literals they are built from count too)."),
