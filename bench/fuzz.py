@@ -154,7 +154,7 @@ def g_size(rng: random.Random, tmp: Path) -> Case:
     if kind == "body":
         n = _size(rng, 5_000)
         text, qs = long_body(n)
-    elif kind == "strict body":  # O(n**2) while loading (bug: not under the time budget); kept small
+    elif kind == "strict body":  # O(n**2) while loading (bounded by the budgets, not linear: docs/hostile.md); kept small
         n = _size(rng, 1_000)
         text, qs = long_body(n, defeasible=False)
     elif kind == "chain":
