@@ -26,9 +26,8 @@ over the defeaters that a symmetry fixing the query and the line maps from one i
 from __future__ import annotations
 
 from bisect import bisect_left
-from dataclasses import dataclass, field
 from enum import Enum
-from typing import TYPE_CHECKING, Sequence
+from typing import TYPE_CHECKING, Final, Sequence, final
 
 from .arguments import Arg, ArgumentBase
 from .budget import Meter
@@ -65,39 +64,95 @@ class Rejection(str, Enum):
     BLOCKING_AFTER_BLOCKING = "blocking after blocking"
 
 
-@dataclass(frozen=True, slots=True)
+@final
 class Defeat:
-    attacker: Arg
-    kind: DefeatKind
-    sub: Arg  # the disagreement sub-argument of the attacked argument (the argument itself for an assumption)
-    # an attack on an assumption: the literal L (id) of the attacked ``not L``, the attacker's conclusion;
-    # always a proper defeat, with no comparison (docs/semantics.md, *Default negation*)
-    assumption: int | None = None
+    """A defeat of the argument of a tree node: ``attacker`` defeats it at its sub-argument ``sub``
+    (immutable: the attributes are `Final`, see delp.terms)."""
+
+    __slots__ = ("attacker", "kind", "sub", "assumption")
+
+    def __init__(self, attacker: Arg, kind: DefeatKind, sub: Arg, assumption: int | None = None) -> None:
+        self.attacker: Final = attacker
+        self.kind: Final = kind
+        self.sub: Final = sub  # the disagreement sub-argument of the attacked argument (the argument itself for an assumption)
+        # an attack on an assumption: the literal L (id) of the attacked ``not L``, the attacker's conclusion;
+        # always a proper defeat, with no comparison (docs/semantics.md, *Default negation*)
+        self.assumption: Final = assumption
+
+    def _ident(self) -> tuple:
+        return (self.attacker, self.kind, self.sub, self.assumption)
+
+    def __eq__(self, other: object) -> bool:
+        if self is other:
+            return True
+        if type(other) is not Defeat:
+            return NotImplemented
+        return self._ident() == other._ident()
+
+    def __hash__(self) -> int:
+        return hash(self._ident())
+
+    def __repr__(self) -> str:
+        return f"Defeat(attacker={self.attacker!r}, kind={self.kind!r}, sub={self.sub!r}, assumption={self.assumption!r})"
 
 
-@dataclass(frozen=True, slots=True)
+@final
 class NotADefeater:
     """A counter-argument that does not defeat: the attacked sub-argument is better."""
 
-    attacker: Arg
-    sub: Arg
+    __slots__ = ("attacker", "sub")
+
+    def __init__(self, attacker: Arg, sub: Arg) -> None:
+        self.attacker: Final = attacker
+        self.sub: Final = sub
+
+    def __eq__(self, other: object) -> bool:
+        if type(other) is not NotADefeater:
+            return NotImplemented
+        return self.attacker == other.attacker and self.sub == other.sub
+
+    def __hash__(self) -> int:
+        return hash((self.attacker, self.sub))
+
+    def __repr__(self) -> str:
+        return f"NotADefeater(attacker={self.attacker!r}, sub={self.sub!r})"
 
 
-@dataclass(slots=True)
+@final
 class Node:
-    argument: Arg
-    defeat: Defeat | None  # how this node's argument defeats its parent (None at the root)
-    children: list["Node"] = field(default_factory=list)
-    mark: Mark = Mark.UNDEFEATED
-    # defeaters examined and not admitted: (position in the examined order, defeat, why); see `rejected`
-    refused: list[tuple[int, Defeat, Rejection]] = field(default_factory=list)
-    pruned: bool = False  # True if defeaters were left unexplored
-    # below a blocking defeater, the blocking defeaters among the first `examined` ones of `defeats` are
-    # refused too (blocking after blocking) without being looked at one by one
-    defeats: "Sequence[Defeat]" = ()  # a tuple, or a `_Lazy`'s list of the defeaters classified so far
-    examined: int = 0
-    # marked U by a certificate (`Dialectic._certificate`) instead of by exploring its defeaters
-    certified: bool = False
+    """A node of a dialectical tree: its argument, the defeat by which it attacks its parent, its
+    children and mark (mutable while the tree is built and marked)."""
+
+    __slots__ = ("argument", "defeat", "children", "mark", "refused", "pruned", "defeats", "examined", "certified")
+
+    def __init__(
+        self,
+        argument: Arg,
+        defeat: Defeat | None,
+        children: "list[Node] | None" = None,
+        mark: Mark = Mark.UNDEFEATED,
+        refused: list[tuple[int, Defeat, Rejection]] | None = None,
+        pruned: bool = False,
+        defeats: "Sequence[Defeat]" = (),
+        examined: int = 0,
+        certified: bool = False,
+    ) -> None:
+        self.argument = argument
+        self.defeat = defeat  # how this node's argument defeats its parent (None at the root)
+        self.children: list[Node] = [] if children is None else children
+        self.mark = mark
+        # defeaters examined and not admitted: (position in the examined order, defeat, why); see `rejected`
+        self.refused: list[tuple[int, Defeat, Rejection]] = [] if refused is None else refused
+        self.pruned = pruned  # True if defeaters were left unexplored
+        # below a blocking defeater, the blocking defeaters among the first `examined` ones of `defeats` are
+        # refused too (blocking after blocking) without being looked at one by one
+        self.defeats = defeats  # a tuple, or a `_Lazy`'s list of the defeaters classified so far
+        self.examined = examined
+        # marked U by a certificate (`Dialectic._certificate`) instead of by exploring its defeaters
+        self.certified = certified
+
+    def __repr__(self) -> str:
+        return f"Node(argument={self.argument!r}, mark={self.mark!r}, children={len(self.children)})"
 
     @property
     def rejected(self) -> list[tuple[Defeat, Rejection]]:

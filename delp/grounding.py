@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from itertools import product
-from typing import Any, Callable, Iterator
+from typing import Any, Callable, Final, Iterator, final
 
 from .budget import no_cyclic_gc
 from .builtins import Arith, holds
@@ -28,9 +28,9 @@ from .terms import Builtin, Const, Literal, Naf, Rule, RuleKind, Term, Var
 Key = tuple[str, int, bool]  # predicate, arity, negated
 
 
-@dataclass(frozen=True, slots=True, init=False, eq=False, repr=False)
+@final
 class GroundRule:
-    """One ground instance of a program rule (immutable).
+    """One ground instance of a program rule (immutable: its attributes are `Final`, see delp.terms).
 
     ``body`` holds the literal ids the rule needs (true built-ins removed, duplicates removed, source
     order kept); ``display`` is the ground rule as the user wrote it (built-ins included), built on first
@@ -39,14 +39,7 @@ class GroundRule:
     not premises — the rule fires from ``body`` alone (docs/semantics.md, *Default negation*).
     """
 
-    id: int  # its place in the ground program's rules
-    head: int  # literal ids (`GroundProgram.lit`)
-    body: tuple[int, ...]
-    kind: RuleKind
-    source_index: int  # the program rule it instantiates (its index in `Program.rules`)
-    label: str | None
-    _display: "Rule | Callable[[], Rule] | _SameBody"
-    assumptions: tuple[int, ...]
+    __slots__ = ("id", "head", "body", "kind", "source_index", "label", "_display", "assumptions")
 
     def __init__(
         self,
@@ -59,22 +52,21 @@ class GroundRule:
         label: str | None = None,
         assumptions: tuple[int, ...] = (),
     ) -> None:
-        set_ = object.__setattr__
-        set_(self, "assumptions", assumptions)
-        set_(self, "id", id)
-        set_(self, "head", head)
-        set_(self, "body", body)
-        set_(self, "kind", kind)
-        set_(self, "source_index", source_index)
-        set_(self, "label", display.label if isinstance(display, Rule) else label)
-        set_(self, "_display", display)
+        self.id: Final = id  # its place in the ground program's rules
+        self.head: Final = head  # literal ids (`GroundProgram.lit`)
+        self.body: Final = body
+        self.kind: Final = kind
+        self.source_index: Final = source_index  # the program rule it instantiates (its index in `Program.rules`)
+        self.label: Final = display.label if isinstance(display, Rule) else label
+        self._display: Rule | Callable[[], Rule] | _SameBody = display  # replaced by the rule once built
+        self.assumptions: Final = assumptions
 
     @property
     def display(self) -> Rule:
         d = self._display
         if not isinstance(d, Rule):
             d = d.of(self) if isinstance(d, _SameBody) else d()
-            object.__setattr__(self, "_display", d)
+            self._display = d
         return d
 
     def _ident(self) -> tuple:

@@ -14,7 +14,7 @@ import sys
 import threading
 from dataclasses import dataclass
 from types import ModuleType, SimpleNamespace
-from typing import TYPE_CHECKING, Any, Callable, Union
+from typing import TYPE_CHECKING, Any, Callable, Final, Union, final
 
 if TYPE_CHECKING:
     from lark import Token
@@ -436,22 +436,28 @@ class _Build:
         return lits[0]
 
 
-@dataclass(frozen=True, slots=True)
+@final
 class _Located:
-    """A parsed item and where it was written."""
+    """A parsed item and where it was written (a plain class with `Final` attributes: see delp.terms)."""
 
-    value: Any  # not `object`: mypyc's dataclass support cannot look up the annotation `object`
-    position: Position
+    __slots__ = ("value", "position")
+
+    def __init__(self, value: Any, position: Position) -> None:
+        self.value: Final = value
+        self.position: Final = position
 
 
-@dataclass(frozen=True, slots=True)
+@final
 class _Call:
     """``name`` or ``name(a1, ..., an)`` read where a literal or an expression may stand: a literal in a
     body, an arithmetic function (or, bare, a symbol) in a built-in's operand."""
 
-    name: str
-    args: tuple  # of _Located
-    bare: bool
+    __slots__ = ("name", "args", "bare")
+
+    def __init__(self, name: str, args: tuple, bare: bool) -> None:
+        self.name: Final = name
+        self.args: Final = args  # of _Located
+        self.bare: Final = bare
 
 
 def _operand(item: _Located):

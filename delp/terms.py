@@ -1,27 +1,50 @@
 """Terms, literals and rules: the immutable, hashable vocabulary of a DeLP program.
 
-A program is built from these frozen dataclasses.  Schematic (non-ground) and ground objects share the
-same classes; `Literal.is_ground` tells them apart.  Printing (`str`) gives the canonical source form
+A program is built from these immutable, hashable values.  Schematic (non-ground) and ground objects
+share the same classes; `Literal.is_ground` tells them apart.
+
+The hot ones (`Position`, `Var`, `Const`, `Literal`, `Rule`) are plain slotted classes whose attributes
+are `Final`, set once in ``__init__``, rather than frozen dataclasses: compiled by mypyc they are native
+classes whose attributes are read-only at run time (assigning one raises `AttributeError`), built by
+direct stores — a frozen dataclass's generated ``__init__`` and ``__eq__`` stay interpreted Python
+under mypyc, about ten times slower (docs/performance.md).  In the pure Python build the type checker
+(mypy, part of the test suite) enforces `Final`; assignment is not refused at run time there.  Printing (`str`) gives the canonical source form
 that the parser reads back: ``Program.from_text(str(p)) == p``.
 """
 
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
 from enum import Enum
-from typing import Union, final
+from typing import Final, Union, final
 
 _BARE_CONST = re.compile(r"[a-z][A-Za-z0-9_]*\Z")
 
 
-@dataclass(frozen=True, slots=True)
+@final
 class Position:
     """Where a piece of source text starts (1-based line and column)."""
 
-    source: str
-    line: int
-    column: int
+    __slots__ = ("source", "line", "column")
+
+    def __init__(self, source: str, line: int, column: int) -> None:
+        self.source: Final = source
+        self.line: Final = line
+        self.column: Final = column
+
+    def __eq__(self, other: object) -> bool:
+        if type(other) is not Position:
+            return NotImplemented
+        return self.line == other.line and self.column == other.column and self.source == other.source
+
+    def __hash__(self) -> int:
+        return hash((self.source, self.line, self.column))
+
+    def __repr__(self) -> str:
+        return f"Position(source={self.source!r}, line={self.line!r}, column={self.column!r})"
+
+    def __reduce__(self) -> tuple:
+        return (Position, (self.source, self.line, self.column))
 
     def __str__(self) -> str:
         return f"{self.source}:{self.line}:{self.column}"
@@ -31,15 +54,50 @@ ANONYMOUS = "_#"  # the name prefix of the anonymous variables `_` (numbered per
 
 
 @final
-@dataclass(frozen=True, slots=True, order=True)
 class Var:
     """A logic variable (`X`, `_Y`).  Variables are local to one rule.  Each `_` of a rule is a variable
     of its own, named ``_#1``, ``_#2``, ... in order (a name no one can write) and printed ``_``."""
 
-    name: str
+    __slots__ = ("name",)
+
+    def __init__(self, name: str) -> None:
+        self.name: Final = name
 
     def __hash__(self) -> int:  # the name's hash is cached by Python: cheap in grounding's hot loops
         return hash(self.name)
+
+    def __eq__(self, other: object) -> bool:
+        if self is other:
+            return True
+        if type(other) is not Var:
+            return NotImplemented
+        return self.name == other.name
+
+    def __lt__(self, other: "Var") -> bool:  # variables are ordered by name
+        if type(other) is not Var:
+            return NotImplemented
+        return self.name < other.name
+
+    def __le__(self, other: "Var") -> bool:
+        if type(other) is not Var:
+            return NotImplemented
+        return self.name <= other.name
+
+    def __gt__(self, other: "Var") -> bool:
+        if type(other) is not Var:
+            return NotImplemented
+        return self.name > other.name
+
+    def __ge__(self, other: "Var") -> bool:
+        if type(other) is not Var:
+            return NotImplemented
+        return self.name >= other.name
+
+    def __repr__(self) -> str:
+        return f"Var(name={self.name!r})"
+
+    def __reduce__(self) -> tuple:
+        return (Var, (self.name,))
 
     def __str__(self) -> str:
         return "_" if self.name.startswith(ANONYMOUS) else self.name
@@ -50,14 +108,22 @@ class Var:
 
 
 @final
-@dataclass(frozen=True, slots=True)
 class Const:
     """A constant: a symbol (``box1``, ``"New York"``) or an integer.
 
     Symbols and integers never compare equal: ``Const("1") != Const(1)``.
     """
 
-    value: Union[str, int]
+    __slots__ = ("value",)
+
+    def __init__(self, value: Union[str, int]) -> None:
+        self.value: Final = value
+
+    def __repr__(self) -> str:
+        return f"Const(value={self.value!r})"
+
+    def __reduce__(self) -> tuple:
+        return (Const, (self.value,))
 
     def __hash__(self) -> int:
         return hash(self.value)
@@ -87,20 +153,37 @@ Term = Union[Var, Const]
 
 
 @final
-@dataclass(frozen=True, slots=True)
 class Literal:
     """An atom ``pred(t1, ..., tn)`` or its strong negation ``~pred(...)``."""
 
-    predicate: str
-    args: tuple[Term, ...] = ()
-    negated: bool = False
-    _hash: int = field(default=0, init=False, repr=False, compare=False)
+    __slots__ = ("predicate", "args", "negated", "_hash")
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "_hash", hash((self.predicate, self.args, self.negated)))
+    def __init__(self, predicate: str, args: tuple[Term, ...] = (), negated: bool = False) -> None:
+        self.predicate: Final = predicate
+        self.args: Final = args
+        self.negated: Final = negated
+        self._hash: Final = hash((predicate, args, negated))  # a key of many dicts: hashed once
 
     def __hash__(self) -> int:
         return self._hash
+
+    def __eq__(self, other: object) -> bool:
+        if self is other:
+            return True
+        if type(other) is not Literal:
+            return NotImplemented
+        return (
+            self._hash == other._hash
+            and self.negated == other.negated
+            and self.predicate == other.predicate
+            and self.args == other.args
+        )
+
+    def __repr__(self) -> str:
+        return f"Literal(predicate={self.predicate!r}, args={self.args!r}, negated={self.negated!r})"
+
+    def __reduce__(self) -> tuple:
+        return (Literal, (self.predicate, self.args, self.negated))
 
     @property
     def arity(self) -> int:
@@ -190,14 +273,30 @@ FUNCTIONS = {
 
 
 @final
-@dataclass(frozen=True, slots=True)
 class Expr:
     """An integer expression with an operator: ``N + 1``, ``abs(X - Y)``, ``-(X)``.  Its leaves are
     terms (a variable, an integer; any other constant is a type error when it is evaluated).  Only the
     arithmetic built-ins hold expressions; printing gives the source form the parser reads back."""
 
-    op: str
-    args: tuple["Term | Expr", ...]
+    __slots__ = ("op", "args")
+
+    def __init__(self, op: str, args: tuple["Term | Expr", ...]) -> None:
+        self.op: Final = op
+        self.args: Final = args
+
+    def __eq__(self, other: object) -> bool:
+        if type(other) is not Expr:
+            return NotImplemented
+        return self.op == other.op and self.args == other.args
+
+    def __hash__(self) -> int:
+        return hash((self.op, self.args))
+
+    def __repr__(self) -> str:
+        return f"Expr(op={self.op!r}, args={self.args!r})"
+
+    def __reduce__(self) -> tuple:
+        return (Expr, (self.op, self.args))
 
     def variables(self) -> tuple[Var, ...]:
         out: dict[Var, None] = {}
@@ -253,13 +352,29 @@ Operand = Union[Var, Const, Expr]
 
 
 @final
-@dataclass(frozen=True, slots=True)
 class Builtin:
     """A built-in condition in a rule body, e.g. ``diff(X, Y)`` or ``N < 3``."""
 
-    op: BuiltinOp
-    left: "Term | Expr"
-    right: "Term | Expr"
+    __slots__ = ("op", "left", "right")
+
+    def __init__(self, op: BuiltinOp, left: "Term | Expr", right: "Term | Expr") -> None:
+        self.op: Final = op
+        self.left: Final = left
+        self.right: Final = right
+
+    def __eq__(self, other: object) -> bool:
+        if type(other) is not Builtin:
+            return NotImplemented
+        return self.op == other.op and self.left == other.left and self.right == other.right
+
+    def __hash__(self) -> int:
+        return hash((self.op, self.left, self.right))
+
+    def __repr__(self) -> str:
+        return f"Builtin(op={self.op!r}, left={self.left!r}, right={self.right!r})"
+
+    def __reduce__(self) -> tuple:
+        return (Builtin, (self.op, self.left, self.right))
 
     @property
     def is_ground(self) -> bool:
@@ -308,14 +423,30 @@ class Builtin:
 
 
 @final
-@dataclass(frozen=True, slots=True)
 class Naf:
     """A default-negated literal ``not L`` (García & Simari 2004, extended defeasible rules): an
     *assumption* of the rule, in the bodies of defeasible rules only.  It is not a derived literal: a rule
     fires from its positive body; ``not L`` is the condition that no argument for L prevails (an argument
     for L attacks the assumption: docs/semantics.md, *Default negation*)."""
 
-    literal: Literal
+    __slots__ = ("literal",)
+
+    def __init__(self, literal: Literal) -> None:
+        self.literal: Final = literal
+
+    def __eq__(self, other: object) -> bool:
+        if type(other) is not Naf:
+            return NotImplemented
+        return self.literal == other.literal
+
+    def __hash__(self) -> int:
+        return hash((self.literal,))
+
+    def __repr__(self) -> str:
+        return f"Naf(literal={self.literal!r})"
+
+    def __reduce__(self) -> tuple:
+        return (Naf, (self.literal,))
 
     def variables(self) -> tuple[Var, ...]:
         return self.literal.variables()
@@ -343,19 +474,51 @@ class RuleKind(str, Enum):
     DEFEASIBLE = "defeasible"
 
 
-@dataclass(frozen=True, slots=True)
+@final
 class Rule:
     """A fact, strict rule or defeasible rule (a presumption is a defeasible rule with empty body).
 
-    ``label`` is the user's name for the rule (``@36``), ``position`` where it was written; neither takes
-    part in equality, so that a program equals its re-parse from any file.
+    ``label`` is the user's name for the rule (``@36``), ``position`` where it was written; the position
+    takes no part in equality or hashing, so that a program equals its re-parse from any file.
     """
 
-    head: Literal
-    body: tuple[BodyItem, ...] = ()
-    kind: RuleKind = RuleKind.FACT
-    label: str | None = None
-    position: Position | None = field(default=None, compare=False, hash=False)
+    __slots__ = ("head", "body", "kind", "label", "position")
+
+    def __init__(
+        self,
+        head: Literal,
+        body: tuple[BodyItem, ...] = (),
+        kind: RuleKind = RuleKind.FACT,
+        label: str | None = None,
+        position: Position | None = None,
+    ) -> None:
+        self.head: Final = head
+        self.body: Final = body
+        self.kind: Final = kind
+        self.label: Final = label
+        self.position: Final = position
+
+    def __eq__(self, other: object) -> bool:
+        if self is other:
+            return True
+        if type(other) is not Rule:
+            return NotImplemented
+        return (
+            self.head == other.head and self.kind is other.kind and self.body == other.body
+            and self.label == other.label
+        )
+
+    def __hash__(self) -> int:
+        return hash((self.head, self.body, self.kind, self.label))
+
+    def __repr__(self) -> str:
+        return (
+            f"Rule(head={self.head!r}, body={self.body!r}, kind={self.kind!r}, label={self.label!r}, "
+            f"position={self.position!r})"
+        )
+
+    def __reduce__(self) -> tuple:
+        return (Rule, (self.head, self.body, self.kind, self.label, self.position))
 
     @property
     def is_defeasible(self) -> bool:
@@ -404,13 +567,29 @@ class Rule:
         return f"{prefix}{self.text()}."
 
 
-@dataclass(frozen=True, slots=True)
 class Priority:
     """A declaration ``@r1 > @r2.``: defeasible rules labelled r1 beat those labelled r2."""
 
-    higher: str
-    lower: str
-    position: Position | None = field(default=None, compare=False, hash=False)
+    __slots__ = ("higher", "lower", "position")
+
+    def __init__(self, higher: str, lower: str, position: Position | None = None) -> None:
+        self.higher: Final = higher
+        self.lower: Final = lower
+        self.position: Final = position
+
+    def __eq__(self, other: object) -> bool:
+        if type(other) is not Priority:
+            return NotImplemented
+        return self.higher == other.higher and self.lower == other.lower
+
+    def __hash__(self) -> int:
+        return hash((self.higher, self.lower))
+
+    def __repr__(self) -> str:
+        return f"Priority(higher={self.higher!r}, lower={self.lower!r}, position={self.position!r})"
+
+    def __reduce__(self) -> tuple:
+        return (Priority, (self.higher, self.lower, self.position))
 
     def __str__(self) -> str:
         return f"@{self.higher} > @{self.lower}."
