@@ -20,7 +20,9 @@ if TYPE_CHECKING:
     from lark import Token
     from lark.exceptions import UnexpectedInput, UnexpectedToken
 
+from . import facts as _facts
 from .errors import DelpError, DelpSyntaxError, ProgramError
+from .facts import unquote as _unquote
 from .terms import (
     ANONYMOUS, FUNCTIONS, Builtin, BuiltinOp, Const, Expr, Literal, Naf, Position, Priority, Rule, RuleKind, Var,
 )
@@ -494,22 +496,6 @@ def _literal_arg(item: _Located):
     return v
 
 
-def _unquote(s: str) -> str:
-    body = s[1:-1]
-    out = []
-    i = 0
-    while i < len(body):
-        c = body[i]
-        if c == "\\" and i + 1 < len(body):
-            n = body[i + 1]
-            out.append({"n": "\n", "t": "\t"}.get(n, n))
-            i += 2
-        else:
-            out.append(c)
-            i += 1
-    return "".join(out)
-
-
 def _check_head(lit: Literal, pos: Position) -> None:
     if lit.predicate in BUILTIN_PREDICATES and lit.arity == BUILTIN_PREDICATES[lit.predicate]:
         raise ProgramError(
@@ -544,7 +530,8 @@ def _body_item(item: _Located):
 
 def parse_statements(text: str, source: str = "<string>", tick: Callable[[], None] | None = None) -> list[Statement]:
     """Parse a whole program text into statements (rules, priorities, includes).  ``tick`` is called as
-    the clauses are built (the time and memory budgets of `delp.program.Program.from_files`)."""
+    the clauses are built (the time and memory budgets of `delp.program.Program.from_files`).  Plain ground
+    facts are read by `delp.facts` and the rest by the parser (the same statements as the parser alone)."""
     return _run(text, source, "start", tick)
 
 
@@ -559,17 +546,28 @@ def parse_query(text: str, source: str = "<query>") -> tuple[Literal, Position]:
     return lit, located.position
 
 
-def _run(text: str, source: str, start: str, tick: Callable[[], None] | None = None):
-    lark, build = _parser()
+def _run(text: str, source: str, start: str, tick: Callable[[], None] | None = None, fast_facts: bool = True):
+    """Parse ``text`` from ``start``; a program's plain facts by `delp.facts` unless ``fast_facts`` is
+    false (the parser alone: what tests/test_facts.py compares with)."""
     with _LOCK:
+        facts: list[Rule] = []
+        rest = text
+        names: dict[str, Const] = {}
+        if start == "start" and fast_facts:
+            facts, left = _facts.split(text, source, names, BUILTIN_PREDICATES, tick)
+            if left is None:  # facts only: the parser is not even loaded
+                return facts
+            rest = left
+        lark, build = _parser()
         build.source = source
         build.anonymous = 0
         build.tick = tick
         build.clauses = 0
+        build._names = names  # one `Const` per symbol in the whole text
         try:
-            return lark.parse(text, start=start)
+            got = lark.parse(rest, start=start)
         except _RT.UnexpectedInput as e:
-            raise _syntax_error(e, text, source, start) from None
+            raise _syntax_error(e, rest, source, start, text) from None
         except _RT.VisitError as e:  # an error raised by the transformer (a program error, a budget)
             if isinstance(e.orig_exc, DelpError):
                 raise e.orig_exc from None
@@ -577,6 +575,27 @@ def _run(text: str, source: str, start: str, tick: Callable[[], None] | None = N
         finally:
             build.tick = None
             build._names = {}  # shared within one text only
+        return _merge(facts, got) if facts else got
+
+
+def _merge(facts: list[Rule], statements: list[Statement]) -> list[Statement]:
+    """The facts read by `delp.facts` and the parser's statements, in source order (each list is)."""
+    out: list[Statement] = []
+    i = 0
+    n = len(facts)
+    for st in statements:
+        p = st.position
+        assert p is not None
+        while i < n:
+            q = facts[i].position
+            assert q is not None
+            if (q.line, q.column) > (p.line, p.column):
+                break
+            out.append(facts[i])
+            i += 1
+        out.append(st)
+    out.extend(facts[i:])
+    return out
 
 
 _NOT_BEFORE = re.compile(r"\bnot[ \t\r\n\f]+\Z")  # the word `not` just before a token (`not not L`)
@@ -593,8 +612,13 @@ def _describe(tok: Token | None) -> str:
     return f"{kind} {str(tok)!r}" if kind else repr(str(tok))
 
 
-def _syntax_error(e: UnexpectedInput, text: str, source: str, start: str) -> DelpSyntaxError:
-    lines = text.split("\n")
+def _syntax_error(
+    e: UnexpectedInput, text: str, source: str, start: str, shown: str | None = None
+) -> DelpSyntaxError:
+    """The error for lark's ``e`` on ``text`` (what the parser read); ``shown``, the source text whose line
+    the error displays, if other than ``text`` (the parser reads a program's statements other than its
+    plain facts at their lines and columns: `delp.facts`)."""
+    lines = (text if shown is None else shown).split("\n")
     line: int | None = getattr(e, "line", None)
     column: int | None = getattr(e, "column", None)
     at_end = isinstance(e, _RT.UnexpectedEOF) or (isinstance(e, _RT.UnexpectedToken) and e.token.type == "$END")
