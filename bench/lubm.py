@@ -315,8 +315,11 @@ def report(rows: list[dict], seed: int, command: str = "", repeat: int = 1) -> l
         )
     out.append("")
     if command:
+        from delp.build import describe_build
+
         out.append(f"Command: `{command}` (each figure the minimum of {repeat} runs of each side, taken in turn; "
-                   f"commit {_commit()}, {platform.python_implementation()} {platform.python_version()}, "
+                   f"commit {_commit()}, {describe_build()}, "
+                   f"{platform.python_implementation()} {platform.python_version()}, "
                    f"{os.cpu_count()} CPUs, a VM shared with other work: the ratios come from the two engines "
                    "side by side).")
         out.append("")

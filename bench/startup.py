@@ -179,7 +179,8 @@ def importtime(runs: int = 5, top: int = 12) -> tuple[float, list[tuple[str, flo
     the ``top`` largest (name, ms, modules), each module's time the least of ``runs`` runs."""
     best: dict[str, int] = {}
     for _ in range(runs):
-        err = subprocess.run([sys.executable, "-X", "importtime", "-c", "import delp.cli.main"], env=_env(False),
+        # -P: the working directory is not put on sys.path (a checkout's delp/ would shadow an install)
+        err = subprocess.run([sys.executable, "-P", "-X", "importtime", "-c", "import delp.cli.main"], env=_env(False),
                              capture_output=True, text=True, check=True).stderr
         for line in err.splitlines():
             if not line.startswith("import time:") or "[us]" in line:
@@ -194,6 +195,17 @@ def importtime(runs: int = 5, top: int = 12) -> tuple[float, list[tuple[str, flo
         groups.setdefault(group, []).append(us)
     rows = sorted(((g, sum(v) / 1e3, len(v)) for g, v in groups.items()), key=lambda r: -r[1])
     return sum(best.values()) / 1e3, rows[:top]
+
+
+def _install() -> str:
+    """Which delp the commands run: an editable install (a checkout's sources, found through the install's
+    path hook: its start-up includes that hook) or a regular one, and which engine build."""
+    import delp
+    from delp.build import describe_build
+
+    where = Path(delp.__file__).resolve().parent.parent.name
+    kind = "a regular install" if where in ("site-packages", "dist-packages") else "an editable install"
+    return f"{kind}, {describe_build()}"
 
 
 def report(repeat: int = 10) -> list[str]:
@@ -231,7 +243,7 @@ def report(repeat: int = 10) -> list[str]:
         "directory with `programs/` linked into it, without PYTHONDONTWRITEBYTECODE (the byte-code written, as "
         "an install does), standard input empty; `delp serve` until it first answers `GET /health`.",
         "",
-        f"- interpreter: {sys.executable} (Python {sys.version.split()[0]}); `python -c pass`: "
+        f"- interpreter: {sys.executable} (Python {sys.version.split()[0]}), {_install()}; `python -c pass`: "
         f"{base * 1e3:.0f} ms wall, {base_cpu * 1e3:.0f} ms CPU (medians)",
         f"- **target: `{TARGET}` within {RATIO_TARGET:.0f}x of `python -c pass`: {target['cpu_ratio']:.1f}x in CPU "
         f"time, {met}** ({target['ratio']:.1f}x in wall time; on a shared machine the wall time of a 40 ms process "
