@@ -15,10 +15,10 @@ the parser too: the parser completes a statement, and reports its errors, on see
 it must see the same next token as in the whole text.  The result is the parser's own, statement for statement — tests/test_facts.py
 checks it against the parser alone on random programs.
 
-What it reads as a fact is what the grammar reads: names as the parser's contextual lexer takes them (a
-predicate may not start with ``true``: ``true`` is a keyword where an atom starts), integers with an
-optional minus (``-3``, ``007`` is 7), strings with the grammar's escapes; a built-in (``diff/2``) is never
-read here, so that its error comes from the parser, in order.
+What it reads as a fact is what the grammar reads: names as the parser's lexer takes them (the predicate
+``true`` is left to the parser: ``true`` is a keyword where an atom starts, ``true.`` is an error),
+integers with an optional minus (``-3``, ``007`` is 7), strings with the grammar's escapes; a built-in
+(``diff/2``) is never read here, so that its error comes from the parser, in order.
 """
 
 from __future__ import annotations
@@ -117,12 +117,12 @@ def split(
                     else:
                         got.append(Const(unquote(string)))
                 args = tuple(got)
-            if follow and not pred.startswith("true") and builtins.get(pred) != len(args):
+            if follow and pred != "true" and builtins.get(pred) != len(args):
                 follow = False  # a fact the parser completes without an error: what follows is read here
                 kept.append((pos, m.end()))
                 pos = m.end()
                 continue
-            if not pred.startswith("true") and builtins.get(pred) != len(args):
+            if pred != "true" and builtins.get(pred) != len(args):
                 head = Literal(intern(pred), args, m.group(1) is not None)
                 facts.append(Rule(head, (), fact_kind, None, Position(source, line, pos - line_start + 1)))
                 pos = m.end()

@@ -97,7 +97,7 @@ def test_the_paper_programs_read_alike():
         # read here: plain ground facts, negated or not, with blanks between tokens
         ("p(a).", 1), ("~ p(a, -3, \"s\").", 1), ("p .", 1), ("q(b) . r(c).", 2), ("p(true, is, not).", 1),
         # left to the parser: a keyword where an atom starts, a built-in, variables, labels, comments inside
-        ("true(a).", 0), ("trueish(a).", 0), ("diff(a, b).", 0), ("p(X).", 0), ("@l p(a).", 0),
+        ("true(a).", 0), ("true.", 0), ("trueish(a).", 1), ("diff(a, b).", 0), ("p(X).", 0), ("@l p(a).", 0),
         ("p(a) % c\n.", 0), ("p(\na).", 0),
     ],
 )

@@ -271,3 +271,13 @@ def test_a_query_cannot_be_default_negated():
 def test_a_predicate_named_not_is_still_a_predicate():
     (fact, rule) = parse_statements("not(a). p -< not(a).")
     assert str(fact) == "not(a)." and str(rule) == "p -< not(a)."
+
+
+def test_names_that_begin_with_true_are_names():
+    # `true` is a keyword only as a word: before, the lexer read `trueColor` as TRUE then the variable
+    # `Color` (an error for a valid name: a name is any lowercase identifier, docs/syntax.md)
+    stmts = parse_statements("trueish(a). p(X) -< trueColor(X), true_x(X). q -< true. r(true).")
+    assert [str(s) for s in stmts] == ["trueish(a).", "p(X) -< trueColor(X), true_x(X).", "q -< true.", "r(true)."]
+    assert parse_query("trueColor(a)")[0].predicate == "trueColor"
+    with pytest.raises(DelpSyntaxError):
+        parse_statements("true.")  # `true` alone is no atom
