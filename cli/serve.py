@@ -87,8 +87,8 @@ def serve(files, host, port, workers, criterion, grounding, max_body_bytes, max_
         else:
             del engine  # each worker process loads its own copy
             os.environ[server.CONFIG_ENV] = config.to_env()
-            uvicorn.run("delp.cli.server:app_from_env", factory=True, host=host, port=port, workers=workers,
-                        log_level=log_level, timeout_graceful_shutdown=5)
+            _supervise(uvicorn.Config("delp.cli.server:app_from_env", factory=True, host=host, port=port,
+                                      workers=workers, log_level=log_level, timeout_graceful_shutdown=5))
     except SystemExit as e:
         if e.code not in (0, None):  # uvicorn could not start (the port is taken, ...): it logged why
             click.echo(f"error: the server could not start on {host}:{port} (see the message above)", err=True)
@@ -98,6 +98,31 @@ def serve(files, host, port, workers, criterion, grounding, max_body_bytes, max_
 
 
 _stopped_by: list[int] = []
+
+
+def _supervise(config) -> None:
+    """Run the worker processes as `uvicorn.run` does for ``workers > 1`` (bind, then uvicorn's
+    `Multiprocess` supervisor), noting a Ctrl-C: the supervisor puts its own signal handlers in place of
+    `_stop`, so without this the command ended with exit 0 after Ctrl-C."""
+    import uvicorn
+    from uvicorn.supervisors import Multiprocess
+
+    class Supervisor(Multiprocess):
+        def handle_int(self) -> None:  # uvicorn >= 0.30: each signal has its handler method
+            _stopped_by[:] = [signal.SIGINT]
+            super().handle_int()
+
+    import inspect
+
+    sock = config.bind_socket()
+    if "target" in inspect.signature(Multiprocess.__init__).parameters:  # uvicorn before 0.32 or so
+        supervisor = Supervisor(config, target=uvicorn.Server(config).run, sockets=[sock])
+    else:
+        supervisor = Supervisor(config, sockets=[sock])
+    try:
+        supervisor.run()
+    except KeyboardInterrupt:
+        pass
 
 
 def _stop(signum, frame) -> None:

@@ -342,7 +342,15 @@ def test_workers_are_processes_and_ctrl_c_stops_them():
     finally:
         code = s.stop(signal.SIGINT)
     _out, err = s.proc.communicate()
-    assert code in (0, 130), err
+    assert code == 130, err  # as with one process, and every command (it was 0: the supervisor's handlers)
+    assert "Traceback" not in err
+
+
+def test_sigterm_stops_the_workers_with_0():
+    s = Served(RULES, "--workers", "2")
+    code = s.stop(signal.SIGTERM)
+    _out, err = s.proc.communicate()
+    assert code == 0, err
     assert "Traceback" not in err
 
 
