@@ -23,9 +23,12 @@ def _statm_reader() -> Callable[[], int] | None:
     except (OSError, ValueError, AttributeError, IndexError):
         return None
 
-    def rss() -> int:
-        with open("/proc/self/statm", "rb") as f:
-            return int(f.read().split()[1]) * page
+    def rss() -> int:  # os.open/os.read: about a third of the cost of open() and its buffered reader
+        fd = os.open("/proc/self/statm", os.O_RDONLY)
+        try:
+            return int(os.read(fd, 256).split()[1]) * page
+        finally:
+            os.close(fd)
 
     return rss
 
