@@ -7,6 +7,7 @@ from __future__ import annotations
 import os
 import signal
 import sys
+from typing import Any
 
 import click
 
@@ -115,10 +116,10 @@ def _supervise(config) -> None:
     import inspect
 
     sock = config.bind_socket()
-    if "target" in inspect.signature(Multiprocess.__init__).parameters:  # uvicorn before 0.32 or so
-        supervisor = Supervisor(config, target=uvicorn.Server(config).run, sockets=[sock])
-    else:
-        supervisor = Supervisor(config, sockets=[sock])
+    options: dict[str, Any] = {"sockets": [sock]}
+    if "target" in inspect.signature(Multiprocess.__init__).parameters:  # older uvicorn: the workers' function
+        options["target"] = uvicorn.Server(config).run
+    supervisor = Supervisor(config, **options)
     try:
         supervisor.run()
     except KeyboardInterrupt:
