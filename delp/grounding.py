@@ -27,6 +27,13 @@ from .terms import Builtin, Const, Literal, Naf, Rule, RuleKind, Term, Var
 
 Key = tuple[str, int, bool]  # predicate, arity, negated
 
+# A literal or rule id as the grounder stores it: the int object made with the id, stored as it is in every
+# container.  `Any` on purpose: compiled by mypyc, an `int` is unboxed where it is read and boxed anew where
+# it is stored, so one id stored in five containers became five int objects of 32 bytes; values and
+# containers typed `Any` keep the one object, as the interpreter does (docs/performance.md, *Knowledge
+# bases at Datalog scale*).  The ground program's fields stay typed `int`: readers are unaffected.
+Id = Any
+
 
 @final
 class GroundRule:
@@ -110,19 +117,26 @@ class GroundProgram:
     naf: bool = False  # the program has default negation (`not L`): some rule may have assumptions
 
     def intern(self, lit: Literal) -> int:
-        i = self.index.get(lit)
-        if i is not None:
-            return i
-        i = len(self.literals)
+        return self.intern_id(lit)
+
+    def intern_id(self, lit: Literal) -> Id:
+        """`intern`, giving the id as the object stored (`Id`)."""
+        got: Id = self.index.get(lit)
+        if got is not None:
+            return got
+        i: Id = len(self.literals)
+        j: Id = i + 1
+        index: dict[Literal, Id] = self.index
+        comp: list[Id] = self.comp
         c = lit.complement()
         self.literals.append(lit)
         self.literals.append(c)
         self.sort_keys.append(None)  # made on first use (`lit_key`): most literals are never sorted
         self.sort_keys.append(None)
-        self.index[lit] = i
-        self.index[c] = i + 1
-        self.comp.append(i + 1)
-        self.comp.append(i)
+        index[lit] = i
+        index[c] = j
+        comp.append(j)
+        comp.append(i)
         return i
 
     def lit(self, i: int) -> Literal:
@@ -238,15 +252,15 @@ class _Store:
 
     def __init__(self, lits: list[Literal], members: set[int], keep_order: bool) -> None:
         self.lits = lits
-        self.members = members
+        self.members: set[Id] = members
         self.order: dict[int, int] | None = {} if keep_order else None
-        self.by_key: dict[Key, list[int]] = {}
+        self.by_key: dict[Key, list[Id]] = {}
         # (key, position) -> constant -> the ids in F with that constant there, in F's order; made when a
         # join first looks one up (from `by_key`), then kept up to date
-        self.by_arg: dict[tuple[Key, int], dict[Term, list[int]]] = {}
-        self._indexed: dict[Key, list[tuple[int, dict[Term, list[int]]]]] = {}
+        self.by_arg: dict[tuple[Key, int], dict[Term, list[Id]]] = {}
+        self._indexed: dict[Key, list[tuple[int, dict[Term, list[Id]]]]] = {}
 
-    def add(self, key: Key, hid: int) -> bool:
+    def add(self, key: Key, hid: Id) -> bool:
         members = self.members
         if hid in members:
             return False
@@ -269,8 +283,8 @@ class _Store:
                     at.append(hid)
         return True
 
-    def _index(self, key: Key, j: int) -> dict[Term, list[int]]:
-        index: dict[Term, list[int]] = {}
+    def _index(self, key: Key, j: int) -> dict[Term, list[Id]]:
+        index: dict[Term, list[Id]] = {}
         lits = self.lits
         for hid in self.by_key.get(key, ()):
             a = lits[hid].args[j]
@@ -283,7 +297,7 @@ class _Store:
         self._indexed.setdefault(key, []).append((j, index))
         return index
 
-    def candidates(self, key: Key, pattern: tuple, binding: dict) -> list[int]:
+    def candidates(self, key: Key, pattern: tuple, binding: dict) -> list[Id]:
         for i, t in enumerate(pattern):
             c = t if type(t) is Const else binding.get(t)
             if c is not None:
@@ -452,8 +466,8 @@ TICK_EVERY = 4096  # join steps between two checks of the clock and of interrupt
 
 
 def _join(
-    store: _Store, plan: _Plan, delta_pos: int, delta: dict[Key, set[int]], tick: Callable[[], None] | None = None
-) -> Iterator[tuple[dict, tuple[int, ...]]]:
+    store: _Store, plan: _Plan, delta_pos: int, delta: dict[Key, set[Id]], tick: Callable[[], None] | None = None
+) -> Iterator[tuple[dict, tuple[Id, ...]]]:
     """Bindings of the body with literal ``delta_pos`` from the delta, earlier ones from the old part,
     later ones from all of F; depth first, left to right; each with the ids of the literals it matched,
     in body order.  Iterative (an explicit stack: a body of any length), and ``tick`` is called every
@@ -471,7 +485,7 @@ def _join(
     assert order is not None or not plan.arith  # kept when a rule has arithmetic
     lit_args = store.lits
 
-    def cands(i: int, binding: dict) -> list[int]:
+    def cands(i: int, binding: dict) -> list[Id]:
         key = keys[i]
         pattern = lits[i].args
         if i == delta_pos:
@@ -491,7 +505,7 @@ def _join(
         return store.candidates(key, pattern, binding)
 
     stack: list[list] = [[0, b0, cands(0, b0), 0]]
-    chosen = [0] * n
+    chosen: list[Id] = [0] * n
     steps = 0
     while stack:
         frame = stack[-1]
@@ -503,7 +517,7 @@ def _join(
         steps += 1
         if tick is not None and steps % TICK_EVERY == 0:
             tick()
-        h = cl[k]
+        h = cl[k]  # an `Id` (the frames are untyped lists)
         nb = _match(lits[i].args, lit_args[h].args, binding)
         if nb is None:
             continue
@@ -522,12 +536,12 @@ def _join_fast(
     store: _Store,
     plan: _Plan,
     delta_pos: int,
-    delta: dict[Key, list[int]],
-    sets: dict[Key, set[int]],
+    delta: dict[Key, list[Id]],
+    sets: dict[Key, set[Id]],
     room: int,
     max_rules: int,
     tick: Callable[[], None] | None,
-) -> list[tuple[tuple[Term, ...], tuple[int, ...]]]:
+) -> list[tuple[tuple[Term, ...], tuple[Id, ...]]]:
     """`_join` for a plan with neither built-ins nor free variables (`_Plan._compile`), on slots instead of
     binding dicts: the same instances in the same order (depth first, left to right, each literal's
     candidates in F's order), as (head arguments, matched ids); at most ``room`` of them."""
@@ -535,10 +549,10 @@ def _join_fast(
     keys, probes, all_ops, head_ops, head_from = plan.keys, plan.probes, plan.ops, plan.head_ops, plan.head_from
     n = len(keys)
     vals: list[Any] = [None] * plan.slots
-    found: list[tuple[tuple[Term, ...], tuple[int, ...]]] = []
+    found: list[tuple[tuple[Term, ...], tuple[Id, ...]]] = []
     by_key, by_arg = store.by_key, store.by_arg
 
-    def cands(i: int) -> list[int]:
+    def cands(i: int) -> list[Id]:
         key = keys[i]
         probe = probes[i]
         if i == delta_pos:
@@ -573,9 +587,9 @@ def _join_fast(
                 return [h for h in got if h not in old]
         return got
 
-    cl_stack: list[list[int]] = [cands(0)]
+    cl_stack: list[list[Id]] = [cands(0)]
     k_stack = [0]
-    chosen = [0] * n
+    chosen: list[Id] = [0] * n
     steps = 0
     i = 0
     while True:
@@ -592,7 +606,7 @@ def _join_fast(
         steps += 1
         if tick is not None and steps % TICK_EVERY == 0:
             tick()
-        h = cl[k]
+        h: Id = cl[k]
         args = lits[h].args
         ok = True
         for j, kind, x in all_ops[i]:
@@ -700,18 +714,22 @@ def _ground(program: Program, max_rules: int, strict_only: bool, tick: Callable[
     arith = any(type(b) is Builtin and b.arithmetic for _i, r in rules for b in r.body)
     store = _Store(gp.literals, derivable, arith)
     seen_rules: dict = {}
-    delta: dict[Key, list[int]] = {}  # the literals new in F this round, in F's order
-    index = gp.index
-    intern = gp.intern
+    delta: dict[Key, list[Id]] = {}  # the literals new in F this round, in F's order
+    index: dict[Literal, Id] = gp.index
+    intern = gp.intern_id
     count = 0  # instances found (the budget)
     gp_rules = gp.rules
-    strict_by_head, strict_by_body, defeasible_by_head = gp.strict_by_head, gp.strict_by_body, gp.defeasible_by_head
+    # the ids stored as the objects they were made as (`Id`)
+    strict_by_head: dict[Id, list[Id]] = gp.strict_by_head
+    strict_by_body: dict[Id, list[Id]] = gp.strict_by_body
+    defeasible_by_head: dict[Id, list[Id]] = gp.defeasible_by_head
+    facts: list[Id] = gp.facts
     strict = RuleKind.STRICT
 
-    def fact(head: Literal, key: Key) -> int:
+    def fact(head: Literal, key: Key) -> Id:
         """An instance's head: interned, into F (and the delta) if new; counted against the budget."""
         nonlocal count
-        hid = index.get(head)
+        hid: Id = index.get(head)
         if hid is None:
             hid = intern(head)
         if store.add(key, hid):
@@ -731,11 +749,13 @@ def _ground(program: Program, max_rules: int, strict_only: bool, tick: Callable[
     # `emit`.  Compiled (mypyc), nested functions that name each other share an environment object that
     # holds them and that they hold, a cycle that would leave the whole ground program to the cyclic
     # collector (test_reasoner checks that a dropped reasoner is freed by reference counting).
-    def emit(plan: _Plan, binding: dict | None, chosen: tuple[int, ...], head: Literal, hid: int) -> None:
+    def emit(plan: _Plan, binding: dict | None, chosen: tuple[Id, ...], head: Literal, hid: Id) -> None:
         """Record one instance (``chosen``: its body literals' ids, in body order; ``hid``: its head, in
         F already): its ground rule is built at once (``binding``: needed for the display form of a rule
         with built-ins or default negation only)."""
         rule = plan.rule
+        body: tuple[Id, ...]
+        ident_body: tuple[Id, ...]
         if len(chosen) < 2:
             body = chosen
             ident_body = chosen
@@ -754,7 +774,7 @@ def _ground(program: Program, max_rules: int, strict_only: bool, tick: Callable[
         if kind is RuleKind.FACT:
             if ident not in seen_rules:
                 seen_rules[ident] = -1
-                gp.facts.append(hid)
+                facts.append(hid)
             return
         display: Rule | Callable[[], Rule] | _SameBody
         if plan.builtins or plan.naf:
@@ -780,7 +800,7 @@ def _ground(program: Program, max_rules: int, strict_only: bool, tick: Callable[
                 gp, seen_rules, ident, GroundRule(-1, hid, body, kind, display, plan.index, rule.label, assumed)
             )
             return
-        gid = len(gp_rules)
+        gid: Id = len(gp_rules)
         seen_rules[ident] = gid
         gp_rules.append(GroundRule(gid, hid, body, kind, display, plan.index, rule.label, assumed))
         if kind is strict:  # `GroundProgram.add_rule`, inline
@@ -805,10 +825,10 @@ def _ground(program: Program, max_rules: int, strict_only: bool, tick: Callable[
     def join(
         plan: _Plan,
         delta_pos: int,
-        current: dict[Key, list[int]],
-        sets: dict[Key, set[int]],
-        fact: Callable[[Literal, Key], int],
-        emit: Callable[[_Plan, dict | None, tuple[int, ...], Literal, int], None],
+        current: dict[Key, list[Id]],
+        sets: dict[Key, set[Id]],
+        fact: Callable[[Literal, Key], Id],
+        emit: Callable[[_Plan, dict | None, tuple[Id, ...], Literal, Id], None],
     ) -> None:
         """Every instance of ``plan`` the join finds, completed, found before any is emitted (F does not
         grow under a join); counted against the budget as they are found."""
@@ -845,7 +865,7 @@ def _ground(program: Program, max_rules: int, strict_only: bool, tick: Callable[
             ident = (RuleKind.FACT, hid, ())
             if ident not in seen_rules:
                 seen_rules[ident] = -1
-                gp.facts.append(hid)
+                facts.append(hid)
             continue
         plan = _Plan(i, r)
         plans.append(plan)
