@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Iterable
 
-from .grounding import GroundProgram, GroundRule
+from .grounding import GroundProgram, GroundRule, Id
 from .terms import RuleKind
 
 
@@ -39,11 +39,12 @@ class Closure:
     def sync(self) -> None:
         """Take in the facts and strict rules added to the ground program since the last call."""
         gp = self.gp
-        base = self.base
-        agenda: list[tuple[int, int | None]] = []
+        base: set[Id] = self.base  # the ids as objects (`Id`): no int boxed per test (compiled)
+        agenda: list[tuple[Id, Id]] = []
         if self._follow_facts:
-            agenda.extend((f, None) for f in gp.facts[self._facts_seen :])
-            self._facts_seen = len(gp.facts)
+            facts: list[Id] = gp.facts
+            agenda.extend((f, None) for f in facts[self._facts_seen :])
+            self._facts_seen = len(facts)
         rules = gp.rules
         missing = self.missing
         missing.extend([-1] * (len(rules) - len(missing)))
@@ -52,7 +53,8 @@ class Closure:
             if r.kind is not strict:
                 continue
             m = 0
-            for b in r.body:
+            body: tuple[Id, ...] = r.body
+            for b in body:
                 if b not in base:
                     m += 1
             missing[r.id] = m
@@ -61,8 +63,11 @@ class Closure:
         self._rules_seen = len(rules)
         self._forward(agenda)
 
-    def _forward(self, agenda: list[tuple[int, int | None]]) -> None:
-        gp, base, why, missing = self.gp, self.base, self.why, self.missing
+    def _forward(self, agenda: list[tuple[Id, Id]]) -> None:
+        gp, missing = self.gp, self.missing
+        base: set[Id] = self.base
+        why: dict[Id, Id] = self.why
+        by_body: dict[Id, list[int]] = gp.strict_by_body
         rules = gp.rules
         agenda.reverse()
         while agenda:
@@ -71,7 +76,7 @@ class Closure:
                 continue
             base.add(lit)
             why[lit] = rid
-            for r in gp.strict_by_body.get(lit, ()):
+            for r in by_body.get(lit, ()):
                 left = missing[r] if r < len(missing) else -1
                 if left < 0:  # a rule not yet taken in by `sync`: counted there
                     continue

@@ -33,12 +33,15 @@ from .syntax import BUILTIN_PREDICATES, parse_query
 from .terms import Builtin, BuiltinOp, Const, Literal, RuleKind, Var
 
 
+_DIGITS = re.compile(r"(\d+)")
+
+
 def natural_key(c: Const) -> tuple:
     """Integers first (numerically), then symbols in natural order (box2 before box10)."""
     v = c.value
     if isinstance(v, int):
         return (0, v)
-    parts = re.split(r"(\d+)", v)
+    parts = _DIGITS.split(v)
     return (1, tuple((0, int(p)) if p.isdigit() else (1, p) for p in parts if p != ""))
 
 
@@ -149,11 +152,20 @@ class Reasoner:
         self._symmetry: Symmetry | None = None
         self._twin_memo: dict = {}  # per argument: its shape and constants (`Twins`), shared by queries
         self._plain: dict[tuple[Literal, bool], Answer] = {}  # answers of plain queries (no trees), memoized
-        self.universe = tuple(sorted(self.gp.universe, key=natural_key))
+        self._universe: tuple[Const, ...] | None = None  # `universe`, sorted when first asked
         self._constants = frozenset(self.gp.universe)  # the language test, O(arity) per query
         self._f_index: dict[tuple, list[tuple]] | None = None  # F by predicate (full grounding)
         # integers `is` can make: the language test asks the ground program about them (`_derived`)
         self._arith = any(type(b) is Builtin and b.op is BuiltinOp.IS for r in program.rules for b in r.body)
+
+    @property
+    def universe(self) -> tuple[Const, ...]:
+        """Every constant of the program, in natural order (`natural_key`): what a query's variables range
+        over.  Sorted on first use (a program of 26,000 constants spent 4% of its loading on it)."""
+        got = self._universe
+        if got is None:
+            got = self._universe = tuple(sorted(self.gp.universe, key=natural_key))
+        return got
 
     # --- contexts -----------------------------------------------------------------------------------
     def under(self, context: Context | Iterable[str | tuple[str, str]]) -> "Reasoner":
