@@ -20,9 +20,9 @@ if TYPE_CHECKING:
     from lark import Token
     from lark.exceptions import UnexpectedInput, UnexpectedToken
 
-from . import facts as _facts
+from . import plain as _plain
 from .errors import DelpError, DelpSyntaxError, ProgramError
-from .facts import unquote as _unquote
+from .plain import unquote as _unquote
 from .terms import (
     ANONYMOUS, FUNCTIONS, Builtin, BuiltinOp, Const, Expr, Literal, Naf, Position, Priority, Rule, RuleKind, Var,
 )
@@ -530,8 +530,9 @@ def _body_item(item: _Located):
 
 def parse_statements(text: str, source: str = "<string>", tick: Callable[[], None] | None = None) -> list[Statement]:
     """Parse a whole program text into statements (rules, priorities, includes).  ``tick`` is called as
-    the clauses are built (the time and memory budgets of `delp.program.Program.from_files`).  Plain ground
-    facts are read by `delp.facts` and the rest by the parser (the same statements as the parser alone)."""
+    the clauses are built (the time and memory budgets of `delp.program.Program.from_files`).  Plain
+    statements are read by `delp.plain` and the rest by the parser (the same statements as the parser
+    alone)."""
     return _run(text, source, "start", tick)
 
 
@@ -539,23 +540,31 @@ def parse_query(text: str, source: str = "<query>") -> tuple[Literal, Position]:
     """Parse one query literal (``choose(box1)``, ``?- ~p(a).``)."""
     if not text.strip():
         raise DelpSyntaxError("empty query", Position(source, 1, 1), text, ["a literal"], "write e.g. choose(box1)")
-    located = _run(text, source, "query")
-    lit = located.value
+    return _query(text, source)
+
+
+def _query(text: str, source: str, fast: bool = True) -> tuple[Literal, Position]:
+    """A plain query by `delp.plain` (unless ``fast`` is false), any other by the parser."""
+    got = _plain.query(text, source, BUILTIN_PREDICATES) if fast else None
+    if got is None:
+        located = _run(text, source, "query")
+        got = (located.value, located.position)
+    lit, position = got
     if isinstance(lit, Literal) and lit.predicate in BUILTIN_PREDICATES and lit.arity != BUILTIN_PREDICATES[lit.predicate]:
-        raise ProgramError(f"the built-in {lit.predicate} takes 2 arguments, not {lit.arity}", located.position)
-    return lit, located.position
+        raise ProgramError(f"the built-in {lit.predicate} takes 2 arguments, not {lit.arity}", position)
+    return lit, position
 
 
-def _run(text: str, source: str, start: str, tick: Callable[[], None] | None = None, fast_facts: bool = True):
-    """Parse ``text`` from ``start``; a program's plain facts by `delp.facts` unless ``fast_facts`` is
-    false (the parser alone: what tests/test_facts.py compares with)."""
+def _run(text: str, source: str, start: str, tick: Callable[[], None] | None = None, fast: bool = True):
+    """Parse ``text`` from ``start``; a program's plain statements by `delp.plain` unless ``fast`` is
+    false (the parser alone: what tests/test_plain.py compares with)."""
     with _LOCK:
-        facts: list[Rule] = []
+        facts: list = []
         rest = text
         names: dict[str, Const] = {}
-        if start == "start" and fast_facts:
-            facts, left = _facts.split(text, source, names, BUILTIN_PREDICATES, tick)
-            if left is None:  # facts only: the parser is not even loaded
+        if start == "start" and fast:
+            facts, left = _plain.split(text, source, names, BUILTIN_PREDICATES, tick, Include)
+            if left is None:  # plain statements only: the parser is not even loaded
                 return facts
             rest = left
         lark, build = _parser()
@@ -578,8 +587,8 @@ def _run(text: str, source: str, start: str, tick: Callable[[], None] | None = N
         return _merge(facts, got) if facts else got
 
 
-def _merge(facts: list[Rule], statements: list[Statement]) -> list[Statement]:
-    """The facts read by `delp.facts` and the parser's statements, in source order (each list is)."""
+def _merge(facts: list[Statement], statements: list[Statement]) -> list[Statement]:
+    """The statements read by `delp.plain` and the parser's, in source order (each list is)."""
     out: list[Statement] = []
     i = 0
     n = len(facts)
@@ -617,7 +626,7 @@ def _syntax_error(
 ) -> DelpSyntaxError:
     """The error for lark's ``e`` on ``text`` (what the parser read); ``shown``, the source text whose line
     the error displays, if other than ``text`` (the parser reads a program's statements other than its
-    plain facts at their lines and columns: `delp.facts`)."""
+    plain statements at their lines and columns: `delp.plain`)."""
     lines = (text if shown is None else shown).split("\n")
     line: int | None = getattr(e, "line", None)
     column: int | None = getattr(e, "column", None)
