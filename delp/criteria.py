@@ -51,6 +51,7 @@ class GeneralizedSpecificity:
         self._global: dict[int, Family] = {}  # families using Π_G only (valid where A plays no part)
         self._nt: dict[int, Family] = {}
         self._cache: dict[tuple[int, int], bool] = {}
+        self._at_least: dict[tuple[int, int], bool] = {}
         self._activates: dict[tuple[int, frozenset[int]], bool] = {}
         self._shapes: dict[int, tuple[tuple[int, ...], frozenset[int]]] = {}
         self._ancestors: dict[int, frozenset[int]] = {}  # strict ancestors over Π_G (no facts)
@@ -242,11 +243,18 @@ class GeneralizedSpecificity:
         return got
 
     def at_least(self, a: Arg, b: Arg) -> bool:
-        """a ⪰ b: every non-trivial activation set of a activates b."""
-        w = self._witness(a)
-        if w is not None and not self._activated(w, b):
-            return False  # a non-trivial activation set of a that does not activate b
-        return all(self._activated(h, b) for h in self.activation_sets(a))
+        """a ⪰ b: every non-trivial activation set of a activates b.  Memoized: ``better(a, b)`` and
+        ``better(b, a)`` — a defeater is compared both ways — share both directions."""
+        key = (a.id, b.id)
+        got = self._at_least.get(key)
+        if got is None:
+            w = self._witness(a)
+            if w is not None and not self._activated(w, b):
+                got = False  # a non-trivial activation set of a that does not activate b
+            else:
+                got = all(self._activated(h, b) for h in self.activation_sets(a))
+            self._at_least[key] = got
+        return got
 
     def _witness(self, a: Arg) -> frozenset[int] | None:
         """One non-trivial activation set of ``a``, found without the minimal ones: the literals of Π's
@@ -277,7 +285,9 @@ class GeneralizedSpecificity:
         if got is None:
             self.comparisons += 1
             self.meter.comparisons += 1
-            got = self.at_least(a, b) and not all(self._activated(h, a) for h in self.activation_sets(b))
+            # a ≻ b iff a ⪰ b and not b ⪰ a (the witness of b, when it does not activate a, settles the
+            # second without b's minimal activation sets)
+            got = self.at_least(a, b) and not self.at_least(b, a)
             self._cache[key] = got
         return got
 
