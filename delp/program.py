@@ -9,7 +9,6 @@ from __future__ import annotations
 import os
 from contextlib import contextmanager
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Callable, Iterable, Iterator, Sequence
 
 from .budget import Budget, Meter, no_cyclic_gc
@@ -48,7 +47,7 @@ class Program:
         time and memory limits bound the parsing too."""
         rules: list[Rule] = []
         prios: list[Priority] = []
-        base = Path(base_dir) if base_dir is not None else Path.cwd()
+        base = os.fsdecode(base_dir) if base_dir is not None else os.getcwd()
         cap = InputCap(max_input_bytes)
         check_text(text, cap, source)
         with no_cyclic_gc(), _parsing(budget) as tick:
@@ -74,11 +73,11 @@ class Program:
         with no_cyclic_gc(), _parsing(budget) as tick:
             for p in paths:
                 if str(p) == "-":
-                    _expand(read_stdin(cap), "<stdin>", Path.cwd(), rules, prios, (), cap, tick)
+                    _expand(read_stdin(cap), "<stdin>", os.getcwd(), rules, prios, (), cap, tick)
                     continue
-                path = Path(p)
+                path = os.fsdecode(p)
                 text = read_file(path, cap, None, str(p))
-                _expand(text, str(p), path.parent, rules, prios, (path.resolve(),), cap, tick)
+                _expand(text, str(p), os.path.dirname(path), rules, prios, (os.path.realpath(path),), cap, tick)
             return cls(tuple(rules), tuple(prios))
 
     def __add__(self, other: "Program") -> "Program":
@@ -130,10 +129,11 @@ def _parsing(budget: Budget | None) -> Iterator[Callable[[], None] | None]:
         meter.stop_query()
 
 
-def _expand(text: str, source: str, base: Path, rules: list, prios: list, stack: tuple, cap: InputCap | None,
+def _expand(text: str, source: str, base: str, rules: list, prios: list, stack: tuple, cap: InputCap | None,
             tick: Callable[[], None] | None = None) -> None:
     """Parse ``text`` and expand its includes, depth first (``cap``: the bytes still allowed; None: no
-    ``#include`` allowed)."""
+    ``#include`` allowed).  ``base``: the directory the includes are relative to ("" the current one);
+    os.path rather than pathlib, which costs 6 ms to import (with urllib.parse) at every start."""
     for st in parse_statements(text, source, tick):
         if isinstance(st, Include):
             if tick is not None:
@@ -142,8 +142,8 @@ def _expand(text: str, source: str, base: Path, rules: list, prios: list, stack:
                 raise ProgramError(
                     "#include is not allowed here", st.position, hint="a text from a request may not read files"
                 )
-            target = (base / st.path) if not os.path.isabs(st.path) else Path(st.path)
-            resolved = target.resolve()
+            target = os.path.join(base, st.path)  # st.path itself if it is absolute
+            resolved = os.path.realpath(target)
             if len(stack) >= MAX_INCLUDE_DEPTH:
                 raise ProgramError(
                     f"#include nested more than {MAX_INCLUDE_DEPTH} files deep", st.position,
@@ -154,11 +154,11 @@ def _expand(text: str, source: str, base: Path, rules: list, prios: list, stack:
             if os.path.isabs(st.path):
                 shown = st.path
             elif source.startswith("<"):
-                shown = os.path.normpath(str(target))
+                shown = os.path.normpath(target)
             else:  # relative to the including file, as the user named it
                 shown = os.path.normpath(os.path.join(os.path.dirname(source), st.path))
             sub = read_file(target, cap, st.position, shown)
-            _expand(sub, shown, target.parent, rules, prios, stack + (resolved,), cap, tick)
+            _expand(sub, shown, os.path.dirname(target), rules, prios, stack + (resolved,), cap, tick)
         elif isinstance(st, Priority):
             prios.append(st)
         else:

@@ -15,7 +15,6 @@ from __future__ import annotations
 import os
 import stat
 import sys
-from pathlib import Path
 from typing import BinaryIO
 
 from .errors import ProgramError
@@ -158,7 +157,3 @@ def check_text(text: str, cap: InputCap, source: str) -> None:
     if 4 * n > cap.left:
         n = len(text.encode("utf-8", errors="surrogatepass"))
     cap.take(n, source, None)
-
-
-def resolve(base: Path, name: str) -> Path:
-    return Path(name) if os.path.isabs(name) else base / name
