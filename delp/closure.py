@@ -93,7 +93,7 @@ class Closure:
             return None
         lit = min(clashing, key=self.gp.lit_key)
         c = comp[lit]
-        return (lit, c) if not self.gp.literals[lit].negated else (c, lit)
+        return (lit, c) if not self.gp.lit(lit).negated else (c, lit)
 
     def _chain(self, agenda: list[int], counts: dict[int, int], d_by_body: dict[int, list[int]], relevant, goal):
         """Counter-based forward chaining from ``agenda`` (see `_index`): the literals derived outside the

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from itertools import product
-from typing import Any, Callable, Final, Iterator, final
+from typing import Any, Callable, Final, Iterator, cast, final
 
 from .budget import no_cyclic_gc
 from .builtins import Arith, holds
@@ -100,7 +100,7 @@ class GroundRule:
 class GroundProgram:
     """The ground program, indexed.  Built once per `Reasoner`; never mutated afterwards."""
 
-    literals: list[Literal] = field(default_factory=list)
+    literals: list[Literal | None] = field(default_factory=list)  # by id; None: a complement not made yet (`lit`)
     index: dict[Literal, int] = field(default_factory=dict)
     comp: list[int] = field(default_factory=list)
     facts: list[int] = field(default_factory=list)
@@ -120,27 +120,50 @@ class GroundProgram:
         return self.intern_id(lit)
 
     def intern_id(self, lit: Literal) -> Id:
-        """`intern`, giving the id as the object stored (`Id`)."""
-        got: Id = self.index.get(lit)
+        """`intern`, giving the id as the object stored (`Id`).  A literal and its complement get ids i and
+        i + 1 together (``comp``), but the complement's `Literal` is made only when it is first needed
+        (`lit`, or interned itself): most complements are never asked about (LUBM: 170,000 literals and
+        as many complements, 17 MB)."""
+        index: dict[Literal, Id] = self.index
+        got: Id = index.get(lit)
         if got is not None:
             return got
-        i: Id = len(self.literals)
-        j: Id = i + 1
-        index: dict[Literal, Id] = self.index
-        comp: list[Id] = self.comp
         c = lit.complement()
+        k: Id = index.get(c)
+        if k is not None:  # the complement's partner, made now
+            j: Id = self.comp[k]
+            self.literals[j] = lit
+            index[lit] = j
+            return j
+        i: Id = len(self.literals)
+        i1: Id = i + 1
+        comp: list[Id] = self.comp
         self.literals.append(lit)
-        self.literals.append(c)
+        self.literals.append(None)
         self.sort_keys.append(None)  # made on first use (`lit_key`): most literals are never sorted
         self.sort_keys.append(None)
         index[lit] = i
-        index[c] = j
-        comp.append(j)
+        comp.append(i1)
         comp.append(i)
         return i
 
+    def find(self, lit: Literal) -> int | None:
+        """The id of ``lit`` if it or its complement is interned (a complement not made yet included),
+        else None.  Never interns."""
+        got = self.index.get(lit)
+        if got is not None:
+            return got
+        k = self.index.get(lit.complement())
+        return self.comp[k] if k is not None else None
+
     def lit(self, i: int) -> Literal:
-        return self.literals[i]
+        got = self.literals[i]
+        if got is None:  # a complement not made yet
+            partner = self.literals[self.comp[i]]
+            assert partner is not None
+            got = self.literals[i] = partner.complement()
+            self.index[got] = i
+        return got
 
     def add_rule(self, gr: GroundRule) -> None:
         """Append a (non-fact) ground rule, ``gr.id == len(self.rules)``, and index it."""
@@ -156,7 +179,7 @@ class GroundProgram:
         """A literal's place in the canonical order (predicate, arity, arguments, sign)."""
         k = self.sort_keys[i]
         if k is None:
-            k = self.sort_keys[i] = self.literals[i].sort_key()
+            k = self.sort_keys[i] = self.lit(i).sort_key()
         return k
 
     def rule_key(self, rid: int) -> tuple:
@@ -712,7 +735,10 @@ def _ground(program: Program, max_rules: int, strict_only: bool, tick: Callable[
     derivable = gp.derivable
     rules = [(i, r) for i, r in enumerate(program.rules) if not (strict_only and r.kind is RuleKind.DEFEASIBLE)]
     arith = any(type(b) is Builtin and b.arithmetic for _i, r in rules for b in r.body)
-    store = _Store(gp.literals, derivable, arith)
+    # the grounder reads the literals of ids it was given by `intern_id` (heads, F's members, bodies): all
+    # made; a complement not made yet (None) is never read through ``lits``
+    lits_made = cast("list[Literal]", gp.literals)
+    store = _Store(lits_made, derivable, arith)
     seen_rules: dict = {}
     delta: dict[Key, list[Id]] = {}  # the literals new in F this round, in F's order
     index: dict[Literal, Id] = gp.index
@@ -778,7 +804,7 @@ def _ground(program: Program, max_rules: int, strict_only: bool, tick: Callable[
             return
         display: Rule | Callable[[], Rule] | _SameBody
         if plan.builtins or plan.naf:
-            lits = gp.literals
+            lits = lits_made
             ground_lits = dict(zip(map(id, plan.lits), chosen))
             assert binding is not None
             display = Rule(
@@ -791,10 +817,10 @@ def _ground(program: Program, max_rules: int, strict_only: bool, tick: Callable[
         elif len(body) == len(chosen):
             same = plan.same_body
             if same is None:
-                same = plan.same_body = _SameBody(gp.literals, rule)
+                same = plan.same_body = _SameBody(lits_made, rule)
             display = same
         else:
-            display = _Display(gp.literals, rule, chosen, hid)
+            display = _Display(lits_made, rule, chosen, hid)
         if ident in seen_rules:  # a second instance with the same head and body: keep the canonical one
             keep_instance(
                 gp, seen_rules, ident, GroundRule(-1, hid, body, kind, display, plan.index, rule.label, assumed)

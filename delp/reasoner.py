@@ -240,7 +240,7 @@ class Reasoner:
             finally:
                 self.meter.stop_query()
         gp = self.gp
-        lid = gp.index.get(lit)
+        lid = gp.find(lit)
         return lid is not None and (lid in gp.derivable or gp.comp[lid] in gp.derivable)
 
     @staticmethod
@@ -331,7 +331,7 @@ class Reasoner:
         grounding or building anything.  (The empty argument for a literal Π derives has no
         counter-argument: one for the complement would be contradictory with Π.)"""
         if self._grounder is None:
-            lid = self.gp.index.get(lit)
+            lid = self.gp.find(lit)
             if lid is None:
                 return None
             base = self.closure.base
@@ -376,7 +376,7 @@ class Reasoner:
     def _answer(self, lit: Literal, full: bool, explain: bool, keep_trees: bool) -> Answer:
         self._demand(lit)
         self.dialectic.begin_query()
-        lid = self.gp.index.get(lit)
+        lid = self.gp.find(lit)
         if lid is None:
             self._searched_as(lit, Status.UNDECIDED)
             return Answer(lit, Status.UNDECIDED, (), (), None, (), full)
@@ -540,7 +540,7 @@ class Reasoner:
             return ()
         with no_cyclic_gc():
             self._demand(lit)
-        lid = self.gp.index.get(lit)
+        lid = self.gp.find(lit)
         if lid is None:
             return ()
         return tuple(self.public(a) for a in self.args.arguments(lid))

@@ -14,7 +14,7 @@ def setup(text):
 
 
 def lit(gp, s, *args, neg=False):
-    return gp.index[Literal(s, tuple(Const(a) for a in args), neg)]
+    return gp.find(Literal(s, tuple(Const(a) for a in args), neg))
 
 
 def test_base_is_the_strict_closure_of_the_facts():

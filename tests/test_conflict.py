@@ -9,7 +9,7 @@ from strategies import clauses, unary_programs
 
 
 def lid(r, text):
-    return r.gp.index[r.parse(text)]
+    return r.gp.find(r.parse(text))
 
 
 def test_disagreement_beyond_complementary_pairs():

@@ -259,7 +259,7 @@ def test_every_literal_of_the_ground_program_has_been_a_call(text, rnd):
         r.query(q)
     calls = r._grounder.calls
     heads = {(x.head.predicate, x.head.arity, x.head.negated) for x in r.program.rules}
-    for lit in r.gp.literals:
+    for lit in (r.gp.lit(i) for i in range(len(r.gp.literals))):  # complements too (made as asked)
         key, args = (lit.predicate, lit.arity, lit.negated), tuple(a.value for a in lit.args)
         assert key not in heads or any(
             (key, tuple(None if o else a for a, o in zip(args, mask))) in calls

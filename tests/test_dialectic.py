@@ -190,7 +190,7 @@ def test_a_certificate_answers_a_blocking_defeater_only_properly():
         assert str(r.query("~a").status) == "UNDECIDED"
     # the certificates themselves (the search above settles a -< x by one for ~a -< y first)
     def argument(lit, *rules):
-        (got,) = [x for x in r.args.arguments(r.gp.index[r.parse(lit)]) if {str(r.gp.rules[i]) for i in x.rules} == set(rules)]
+        (got,) = [x for x in r.args.arguments(r.gp.find(r.parse(lit))) if {str(r.gp.rules[i]) for i in x.rules} == set(rules)]
         return got
 
     ax, ay = argument("a", "a -< x"), argument("~a", "~a -< y")

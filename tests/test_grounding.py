@@ -4,7 +4,7 @@ import pytest
 
 from delp import BudgetExceeded, Program, parse_query
 from delp.grounding import ground, herbrand_universe
-from delp.terms import Const, RuleKind
+from delp.terms import Const, Literal, RuleKind
 
 
 def g(text):
@@ -68,10 +68,19 @@ def test_schematic_facts_and_presumptions():
     assert texts(gp, RuleKind.DEFEASIBLE) == ["q(a) -< true", "q(b) -< true"]
 
 
-def test_complements_are_interned_in_pairs():
+def test_complements_are_interned_in_pairs_and_made_when_first_asked():
     gp = g("p(a). ~q(a) -< p(a).")
-    for i, lit in enumerate(gp.literals):
-        assert gp.literals[gp.comp[i]] == lit.complement()
+    n = len(gp.literals)
+    assert n % 2 == 0 and all(gp.comp[gp.comp[i]] == i and gp.comp[i] != i for i in range(n))
+    pa = Literal("p", (Const("a"),))
+    i = gp.find(pa)
+    assert gp.literals[gp.comp[i]] is None  # ~p(a): an id, no literal yet (nothing asked about it)
+    assert gp.find(pa.complement()) == gp.comp[i] and len(gp.literals) == n  # found, not interned anew
+    assert gp.intern(pa.complement()) == gp.comp[i] and gp.literals[gp.comp[i]] == pa.complement()
+    for i in range(n):
+        assert gp.lit(gp.comp[i]) == gp.lit(i).complement()
+    assert len(gp.literals) == n and all(l is not None for l in gp.literals)
+    assert gp.find(Literal("r", (Const("a"),))) is None and len(gp.literals) == n
 
 
 # --- hostile input: budgets inside the joins, no recursion on input size ------------------------------

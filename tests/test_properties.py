@@ -50,7 +50,7 @@ def test_each_warranted_literal_is_consistent_with_pi(naf, data):
     r = build(cls)
     for l, a in answers(r).items():
         if a is Status.YES:
-            lid = r.gp.index[r.parse(l)]
+            lid = r.gp.find(r.parse(l))
             assert r.closure.is_consistent(r.closure.extend([lid]))
 
 

@@ -252,7 +252,7 @@ def test_a_root_is_a_twin_only_of_the_root_whose_rules_the_swap_maps_onto_its_ow
     program = Program.from_text("r(k1, k2). r(k2, k3). r(k3, k2). r(k2, k1). c -< t(X, Y). t(X, Y) -< r(X, Y).")
     r = Reasoner(program, grounding="demand")
     r.query("c")
-    roots = {str(r.public(a).rules[-1].display.head): a for a in r.args.arguments(r.gp.index[lit("c")])}
+    roots = {str(r.public(a).rules[-1].display.head): a for a in r.args.arguments(r.gp.find(lit("c")))}
     twins = symmetry.Twins(r.symmetry, r.gp, lit("c"))
     twins.add(roots["t(k1, k2)"])
     assert twins.defeated_twin(roots["t(k3, k2)"])
@@ -329,7 +329,7 @@ def test_classes_and_orbit_keys():
     twins = symmetry.Twins(r.symmetry, r.gp, lit("c"))
     assert len({twins.klass(f"k{i}") for i in range(2, 6)}) == 1  # alike: swapped pairwise
     assert twins.klass("k1") != twins.klass("k2")  # b(k1), which the search read, tells k1 apart
-    d = {str(r.public(a).rules[0].display.body[1]): a for a in r.args.arguments(r.gp.index[lit("~c")])}
+    d = {str(r.public(a).rules[0].display.body[1]): a for a in r.args.arguments(r.gp.find(lit("~c")))}
     keys = {k: twins.orbit_key(a, twins.fixed) for k, a in d.items()}
     assert keys["a(k2)"] == keys["a(k3)"] == keys["a(k5)"] != keys["a(k1)"]
     # with k2 fixed (in the line), the argument through k2 is alone in its orbit; k3..k5 still share one
