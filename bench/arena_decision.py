@@ -79,7 +79,8 @@ def _in_fresh_process(n: int, level: int, budget: int, stats: bool = False) -> t
         "rss = a.peak_rss_mib(); "
         "print(json.dumps([s, sum(1 for _, x in d.answers if x == 'BUDGET'), d.chosen, rss, st]))"
     ) % (str(Path(__file__).resolve().parent), n, level, budget, stats)
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    # -P: the installed delp (the parent's build), never a source tree in the working directory
+    out = subprocess.run([sys.executable, "-P", "-c", code], capture_output=True, text=True, check=True).stdout
     s, over, chosen, rss, st = json.loads(out.strip().splitlines()[-1])
     return s, over, chosen, rss, st
 

@@ -281,7 +281,7 @@ def reset_peak() -> int:
 
 
 def help_options() -> set[str]:
-    out = subprocess.run([sys.executable, "-m", "delp", "query", "--help"], capture_output=True, text=True,
+    out = subprocess.run([sys.executable, "-P", "-m", "delp", "query", "--help"], capture_output=True, text=True,
                          env=dict(os.environ, COLUMNS="200")).stdout
     return set(re.findall(r"(--[a-z][a-z-]*)", out))
 
@@ -396,7 +396,7 @@ CLI_BASE_KB: list[int] = []
 def through_cli(case: Case, file: Path | None, st: Stats) -> list[str]:
     bad: list[str] = []
     target = case.path if case.path is not None else str(file)
-    args = [sys.executable, "-m", "delp", "query", target, *case.queries[:1], *CLI_BUDGET, *case.cli_args]
+    args = [sys.executable, "-P", "-m", "delp", "query", target, *case.queries[:1], *CLI_BUDGET, *case.cli_args]
     out = tempfile.NamedTemporaryFile(prefix="fuzz-time", delete=False)
     out.close()
     cmd = [TIME, "-f", "%M", "-o", out.name, *args] if TIME else args

@@ -205,6 +205,7 @@ def _peak_mib() -> float:
 def run_delp(universities: int, seed: int = 0, departments: int | None = None) -> dict:
     """In this process: parse, load + ground, answer every literal of the query predicates."""
     from delp import Budget, Program, Reasoner, no_cyclic_gc
+    from delp.build import describe_build
 
     text = delp_text(universities, seed, departments)
     budget = Budget(max_ground_rules=50_000_000, seconds=float("inf"), max_memory_mb=float("inf"))
@@ -221,7 +222,7 @@ def run_delp(universities: int, seed: int = 0, departments: int | None = None) -
     with no_cyclic_gc():
         yes = sorted(str(l) for l in lits if r.status(l).value == "YES")
     t3 = time.process_time()
-    return {"facts": len(prog.facts), "ground_rules": len(gp.rules), "parse": t1 - t0, "load": t2 - t1,
+    return {"build": describe_build(), "facts": len(prog.facts), "ground_rules": len(gp.rules), "parse": t1 - t0, "load": t2 - t1,
             "answer": t3 - t2, "answers": len(lits), "yes": yes, "peak_mib": _peak_mib(),
             # what loading adds to the peak (the ground program: rules, literals, indexes, the closure of Π)
             "load_bytes_per_rule": (loaded_mib - parsed_mib) * 2**20 / max(1, len(gp.rules))}
@@ -252,7 +253,9 @@ def run_clingo(universities: int, seed: int = 0, departments: int | None = None)
 def _in_child(which: str, universities: int, seed: int) -> dict:
     code = (f"import json, sys; sys.path.insert(0, {str(ROOT / 'bench')!r}); import lubm; "
             f"print(json.dumps(lubm.run_{which}({universities}, {seed})))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT)
+    # -P: the child imports the installed delp, the parent's build — never the source tree in its working
+    # directory (with ``-c``, sys.path[0] is the working directory: the pure sources, whatever is installed)
+    out = subprocess.run([sys.executable, "-P", "-c", code], capture_output=True, text=True, check=True, cwd=ROOT)
     return json.loads(out.stdout)
 
 
@@ -315,10 +318,9 @@ def report(rows: list[dict], seed: int, command: str = "", repeat: int = 1) -> l
         )
     out.append("")
     if command:
-        from delp.build import describe_build
-
+        builds = sorted({r["delp"]["build"] for r in rows})  # as the measuring interpreters reported it
         out.append(f"Command: `{command}` (each figure the minimum of {repeat} runs of each side, taken in turn; "
-                   f"commit {_commit()}, {describe_build()}, "
+                   f"commit {_commit()}, {', '.join(builds)}, "
                    f"{platform.python_implementation()} {platform.python_version()}, "
                    f"{os.cpu_count()} CPUs, a VM shared with other work: the ratios come from the two engines "
                    "side by side).")
