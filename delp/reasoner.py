@@ -306,17 +306,18 @@ class Reasoner:
         early = self._outside(lit, False)
         if early is not None:
             return early.status
+        # first what Π settles, in O(1) and never memoized (a knowledge base's statuses are mostly these:
+        # LUBM's 123,456 would be 6 MB of memo)
+        strict = self._strict_status(lit)
+        if strict is not None:
+            self.strict_statuses += 1
+            return strict
         got = self._statuses.get(lit)
         if got is not None:
             return got
         comp = self._statuses.get(lit.complement())
         if comp is not None:
             return self._flip(comp)
-        strict = self._strict_status(lit)
-        if strict is not None:
-            self.strict_statuses += 1
-            self._statuses[lit] = strict
-            return strict
         for target, flip in ((lit, False), (lit.complement(), True)):
             src = self.symmetry.source(_candidates(self._searched.get(_shape(target), [])), target)
             if src is not None:

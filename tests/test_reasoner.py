@@ -192,9 +192,10 @@ def test_what_pi_derives_is_answered_from_its_consequences(grounding):
     searched = Reasoner(Program.from_text(BIRDS), grounding=grounding)
     for q in ("bird(opus)", "~bird(opus)", "penguin(opus)", "bird(tweety)"):
         assert r.status(q) == searched.query(q).status
-    # ~bird(opus) is read off its complement's status (asked just before): three from Π's consequences
-    assert r.strict_statuses == 3
-    assert r.status("flies(tweety)") is Status.YES and r.strict_statuses == 3  # defeasible: searched
+    # all four are read off Π's consequences (Π derives each or its complement)
+    assert r.strict_statuses == 4
+    assert r.status("flies(tweety)") is Status.YES and r.strict_statuses == 4  # defeasible: searched
+    assert r.status("~bird(opus)") is Status.NO and r.strict_statuses == 5  # again from Π, in O(1): no memo
 
 
 # --- variable queries that scale with their answers --------------------------------------------------
