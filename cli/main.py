@@ -162,15 +162,12 @@ def fail(e: DelpError) -> None:
 def _print_version(ctx: click.Context, param: click.Parameter, value: bool) -> None:
     if not value or ctx.resilient_parsing:
         return
-    from importlib.metadata import PackageNotFoundError, version
-
+    # delp.__version__ is the package's version (pyproject.toml reads it from there): importlib.metadata
+    # would cost about 40 ms here (it imports the email package)
+    from delp import __version__
     from delp.build import describe_build
 
-    try:
-        v = version("delp")
-    except PackageNotFoundError:  # run from a source tree that is not installed
-        from delp import __version__ as v
-    click.echo(f"delp, version {v} ({describe_build()})")
+    click.echo(f"delp, version {__version__} ({describe_build()})")
     ctx.exit()
 
 

@@ -62,3 +62,4 @@ def test_version_says_which_build_runs():
     words = "engine compiled with mypyc" if engine_build() == "compiled" else "engine in pure Python"
     assert describe_build() == words
     assert out.stdout == f"delp, version {version('delp')} ({words})\n"
+    assert delp.__version__ == version("delp")  # the one version: pyproject.toml reads delp.__version__
