@@ -13,7 +13,6 @@ import importlib
 import os
 import sys
 import time
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Sequence
 
 import click
@@ -314,28 +313,39 @@ def query(**kwargs: Any) -> None:
         _stats(r, clock, report)
 
 
-@dataclass(frozen=True, slots=True)
 class QueryOptions:
-    """What `delp query` was asked: one object instead of a long parameter list."""
+    """What `delp query` was asked: one object instead of a long parameter list.  A plain class (a
+    dataclass of 19 fields costs about 1.5 ms to create, at every start)."""
 
-    file: str
-    queries: tuple[str, ...]
-    includes: tuple[str, ...]
-    criterion: str
-    fmt: str  # text, json, dot
-    explain: bool  # --explain, or an option that implies it
-    full: bool
-    lines: bool
-    derivation: bool
-    why_not: bool
-    ascii_only: bool
-    width: int | None
-    grounding: str
-    stats: bool
-    limits: Limits
-    contexts: tuple[str, ...] = ()
-    all_instances: bool = False
-    only: tuple[str, ...] = ()  # statuses to print (all when empty)
+    __slots__ = (
+        "file", "queries", "includes", "criterion", "fmt", "explain", "full", "lines", "derivation", "why_not",
+        "ascii_only", "width", "grounding", "stats", "limits", "contexts", "all_instances", "only",
+    )
+
+    def __init__(
+        self, *, file: str, queries: tuple[str, ...], includes: tuple[str, ...], criterion: str, fmt: str,
+        explain: bool, full: bool, lines: bool, derivation: bool, why_not: bool, ascii_only: bool,
+        width: int | None, grounding: str, stats: bool, limits: Limits, contexts: tuple[str, ...] = (),
+        all_instances: bool = False, only: tuple[str, ...] = (),
+    ) -> None:
+        self.file = file
+        self.queries = queries
+        self.includes = includes
+        self.criterion = criterion
+        self.fmt = fmt  # text, json, dot
+        self.explain = explain  # --explain, or an option that implies it
+        self.full = full
+        self.lines = lines
+        self.derivation = derivation
+        self.why_not = why_not
+        self.ascii_only = ascii_only
+        self.width = width
+        self.grounding = grounding
+        self.stats = stats
+        self.limits = limits
+        self.contexts = contexts
+        self.all_instances = all_instances
+        self.only = only  # statuses to print (all when empty)
 
     def shows(self, status: Status) -> bool:
         return not self.only or status.value in self.only

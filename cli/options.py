@@ -7,7 +7,6 @@ Every command that loads a program takes the same limits (``delp query``, ``chec
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
 from typing import Any, Callable
 
 import click
@@ -18,12 +17,18 @@ from delp.source import DEFAULT_MAX_INPUT_BYTES
 _DEFAULT = Budget()
 
 
-@dataclass(frozen=True, slots=True)
 class Limits:
-    """What a command may spend: the engine's `Budget` and the bytes of input it may read."""
+    """What a command may spend: the engine's `Budget` and the bytes of input it may read.  (A plain class:
+    a dataclass costs about 1 ms to create at every start.)"""
 
-    budget: Budget = _DEFAULT
-    max_input_bytes: int = DEFAULT_MAX_INPUT_BYTES
+    __slots__ = ("budget", "max_input_bytes")
+
+    def __init__(self, budget: Budget = _DEFAULT, max_input_bytes: int = DEFAULT_MAX_INPUT_BYTES) -> None:
+        self.budget = budget
+        self.max_input_bytes = max_input_bytes
+
+    def __repr__(self) -> str:
+        return f"Limits(budget={self.budget!r}, max_input_bytes={self.max_input_bytes!r})"
 
 
 _OPTIONS: list[tuple[str, str, Any, str]] = [

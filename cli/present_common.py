@@ -13,7 +13,6 @@ depth-first order, and last — only when they are shown — the candidates that
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import Iterable, Mapping, Sequence
 
 from delp import Answer, Argument, DefeatKind, GroundRule, Literal, Mark, NonDefeat, Status, TreeNode
@@ -24,17 +23,21 @@ FactLabels = Mapping[Literal, str]
 
 
 # --- glyphs -----------------------------------------------------------------------------------------
-@dataclass(frozen=True)
 class Glyphs:
-    """The symbols a drawing uses (`UNICODE` or `ASCII`)."""
+    """The symbols a drawing uses (`UNICODE` or `ASCII`).  (Plain classes here: a dataclass costs about
+    1 ms to create at every start.)"""
 
-    undefeated: str
-    defeated: str
-    proper: str  # an argumentation-line arrow: "is properly defeated by"
-    blocking: str  # "is blocked by"
-    rejected: str
-    dash: str
-    range: str
+    __slots__ = ("undefeated", "defeated", "proper", "blocking", "rejected", "dash", "range")
+
+    def __init__(self, undefeated: str, defeated: str, proper: str, blocking: str, rejected: str, dash: str,
+                 range: str) -> None:
+        self.undefeated = undefeated
+        self.defeated = defeated
+        self.proper = proper  # an argumentation-line arrow: "is properly defeated by"
+        self.blocking = blocking  # "is blocked by"
+        self.rejected = rejected
+        self.dash = dash
+        self.range = range
 
 
 UNICODE = Glyphs("△", "▲", "←", "⇠", "✗", "—", "–")
@@ -52,7 +55,6 @@ def mark_glyph(mark: Mark, ascii_only: bool = False) -> str:
 
 
 # --- naming -----------------------------------------------------------------------------------------
-@dataclass
 class Namer:
     """Names arguments A1, A2, ... in order of first appearance (stable for the same input).
 
@@ -62,8 +64,11 @@ class Namer:
     adds names and never renames an argument, and the roots keep their names with or without --full.
     """
 
-    names: dict[Argument, str] = field(default_factory=dict)
-    prefix: str = "A"
+    __slots__ = ("names", "prefix")
+
+    def __init__(self, names: dict[Argument, str] | None = None, prefix: str = "A") -> None:
+        self.names: dict[Argument, str] = {} if names is None else names
+        self.prefix = prefix
 
     def name(self, a: Argument) -> str:
         got = self.names.get(a)

@@ -6,7 +6,7 @@ import gc
 import os
 import time
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable, Iterator
 
 from .errors import BudgetExceeded, Interrupted
@@ -51,25 +51,35 @@ class Budget:
     max_instances: int = 100_000          # ground instances of one query with variables
 
 
-@dataclass(slots=True)
 class Meter:
-    """Counters that check themselves against a `Budget`."""
+    """Counters that check themselves against a `Budget`.  A plain slotted class (a dataclass costs about
+    1 ms to create at import, at every start)."""
 
-    budget: Budget
-    arguments: int = 0
-    supports: int = 0  # minimal supports settled: the arguments of every literal on the way to a query's
-    candidates: int = 0
-    tree_nodes: int = 0  # in the current (or last) query
-    tree_nodes_total: int = 0  # over all queries
-    comparisons: int = 0
-    deadline: float = field(default=float("inf"))
-    # set by `Reasoner.interrupt` (a signal handler, another thread): the running query stops at its next
-    # check; cleared when a query starts
-    interrupted: bool = False
-    memory_base: int = 0  # resident bytes when the query (or loading) started
-    memory_peak: int = 0  # the largest growth seen over that, in bytes (statistics)
-    _memory_cap: float = field(default=float("inf"))
-    _next_memory: float = field(default=float("inf"))
+    __slots__ = (
+        "budget", "arguments", "supports", "candidates", "tree_nodes", "tree_nodes_total", "comparisons",
+        "deadline", "interrupted", "memory_base", "memory_peak", "_memory_cap", "_next_memory",
+    )
+
+    def __init__(self, budget: Budget) -> None:
+        self.budget = budget
+        self.arguments = 0
+        self.supports = 0  # minimal supports settled: the arguments of every literal on the way to a query's
+        self.candidates = 0
+        self.tree_nodes = 0  # in the current (or last) query
+        self.tree_nodes_total = 0  # over all queries
+        self.comparisons = 0
+        self.deadline = float("inf")
+        # set by `Reasoner.interrupt` (a signal handler, another thread): the running query stops at its
+        # next check; cleared when a query starts
+        self.interrupted = False
+        self.memory_base = 0  # resident bytes when the query (or loading) started
+        self.memory_peak = 0  # the largest growth seen over that, in bytes (statistics)
+        self._memory_cap = float("inf")
+        self._next_memory = float("inf")
+
+    def __repr__(self) -> str:
+        return (f"Meter(arguments={self.arguments}, candidates={self.candidates}, tree_nodes={self.tree_nodes}, "
+                f"comparisons={self.comparisons})")
 
     def start_query(self) -> None:
         """Start the budgets of one query, or of loading: the clock, the memory baseline, interrupts."""

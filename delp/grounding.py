@@ -15,7 +15,6 @@ The result is a `GroundProgram`: literals interned as integers (with their compl
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from itertools import product
 from typing import Any, Callable, Final, Iterator, cast, final
 
@@ -96,25 +95,34 @@ class GroundRule:
         return self.display.text()
 
 
-@dataclass(slots=True)
 class GroundProgram:
-    """The ground program, indexed.  Built once per `Reasoner`; never mutated afterwards."""
+    """The ground program, indexed.  Built once per `Reasoner`; never mutated afterwards.  (A plain
+    slotted class: a dataclass costs about 1 ms to create at import, at every start.)"""
 
-    literals: list[Literal | None] = field(default_factory=list)  # by id; None: a complement not made yet (`lit`)
-    index: dict[Literal, int] = field(default_factory=dict)
-    comp: list[int] = field(default_factory=list)
-    facts: list[int] = field(default_factory=list)
-    rules: list[GroundRule] = field(default_factory=list)
-    strict_by_head: dict[int, list[int]] = field(default_factory=dict)
-    defeasible_by_head: dict[int, list[int]] = field(default_factory=dict)
-    strict_by_body: dict[int, list[int]] = field(default_factory=dict)
-    derivable: set[int] = field(default_factory=set)  # F: literals with a defeasible derivation
-    universe: tuple[Const, ...] = ()
-    signatures: frozenset[tuple[str, int]] = frozenset()
-    # canonical order keys, independent of the order of grounding (so of the queries asked before)
-    sort_keys: list[tuple | None] = field(default_factory=list)  # by literal id; None until first asked
-    _rule_keys: dict[int, tuple] = field(default_factory=dict)
-    naf: bool = False  # the program has default negation (`not L`): some rule may have assumptions
+    __slots__ = (
+        "literals", "index", "comp", "facts", "rules", "strict_by_head", "defeasible_by_head", "strict_by_body",
+        "derivable", "universe", "signatures", "sort_keys", "_rule_keys", "naf",
+    )
+
+    def __init__(self) -> None:
+        self.literals: list[Literal | None] = []  # by id; None: a complement not made yet (`lit`)
+        self.index: dict[Literal, int] = {}
+        self.comp: list[int] = []
+        self.facts: list[int] = []
+        self.rules: list[GroundRule] = []
+        self.strict_by_head: dict[int, list[int]] = {}
+        self.defeasible_by_head: dict[int, list[int]] = {}
+        self.strict_by_body: dict[int, list[int]] = {}
+        self.derivable: set[int] = set()  # F: literals with a defeasible derivation
+        self.universe: tuple[Const, ...] = ()
+        self.signatures: frozenset[tuple[str, int]] = frozenset()
+        # canonical order keys, independent of the order of grounding (so of the queries asked before)
+        self.sort_keys: list[tuple | None] = []  # by literal id; None until first asked
+        self._rule_keys: dict[int, tuple] = {}
+        self.naf = False  # the program has default negation (`not L`): some rule may have assumptions
+
+    def __repr__(self) -> str:
+        return f"GroundProgram({len(self.rules)} rules, {len(self.facts)} facts, {len(self.literals)} literal ids)"
 
     def intern(self, lit: Literal) -> int:
         return self.intern_id(lit)

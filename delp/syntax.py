@@ -12,7 +12,6 @@ import re
 import os
 import sys
 import threading
-from dataclasses import dataclass
 from types import ModuleType, SimpleNamespace
 from typing import TYPE_CHECKING, Any, Callable, Final, Union, final
 
@@ -74,12 +73,30 @@ _TOKEN_NAMES = {
 }
 
 
-@dataclass(frozen=True, slots=True)
+@final
 class Include:
-    """An ``#include "file".`` directive, resolved by `delp.program`."""
+    """An ``#include "file".`` directive, resolved by `delp.program`.  A plain class with `Final`
+    attributes, as the values of delp.terms (a dataclass costs about 1 ms to create at import)."""
 
-    path: str
-    position: Position
+    __slots__ = ("path", "position")
+
+    def __init__(self, path: str, position: Position) -> None:
+        self.path: Final = path
+        self.position: Final = position
+
+    def __eq__(self, other: object) -> bool:
+        if type(other) is not Include:
+            return NotImplemented
+        return self.path == other.path and self.position == other.position
+
+    def __hash__(self) -> int:
+        return hash((self.path, self.position))
+
+    def __repr__(self) -> str:
+        return f"Include(path={self.path!r}, position={self.position!r})"
+
+    def __reduce__(self) -> tuple:
+        return (Include, (self.path, self.position))
 
 
 Statement = Union[Rule, Priority, Include]
