@@ -18,10 +18,12 @@ from __future__ import annotations
 
 import glob
 import os
+import shutil
 import sys
 
 from setuptools import setup
 from setuptools.command.build_ext import build_ext
+from setuptools.command.build_py import build_py
 
 # the engine's modules, compiled.  Interpreted: __init__ (the public names) and __main__; build (it reports
 # which build runs); interrupts (an interpreted call, where CPython runs a Ctrl-C handler: see that module).
@@ -85,6 +87,18 @@ class BuildExtOrPure(build_ext):
             self.extensions = []
 
 
+class BuildPyFresh(build_py):
+    """build_py that starts from an empty build/lib*/delp: setuptools reuses the build directory of a
+    checkout, so a module renamed or removed since an earlier `pip install .` (its .py, and its compiled
+    shim) would otherwise be copied into the wheel again.  (build_ext runs after build_py.)"""
+
+    def run(self) -> None:
+        stale = os.path.join(self.build_lib, "delp")
+        if os.path.isdir(stale):
+            shutil.rmtree(stale)
+        super().run()
+
+
 def _ext_modules() -> list:
     mode = _mode()
     if mode == "0":
@@ -111,4 +125,4 @@ def _ext_modules() -> list:
         return []
 
 
-setup(ext_modules=_ext_modules(), cmdclass={"build_ext": BuildExtOrPure})
+setup(ext_modules=_ext_modules(), cmdclass={"build_ext": BuildExtOrPure, "build_py": BuildPyFresh})
