@@ -132,17 +132,11 @@ class GroundProgram:
         i + 1 together (``comp``), but the complement's `Literal` is made only when it is first needed
         (`lit`, or interned itself): most complements are never asked about (LUBM: 170,000 literals and
         as many complements, 17 MB)."""
-        index: dict[Literal, Id] = self.index
-        got: Id = index.get(lit)
+        got: Id = self.find(lit)
         if got is not None:
+            if self.literals[got] is None:  # found through its complement: made now, as ``lit`` itself
+                self._make(got, lit)
             return got
-        c = lit.complement()
-        k: Id = index.get(c)
-        if k is not None:  # the complement's partner, made now
-            j: Id = self.comp[k]
-            self.literals[j] = lit
-            index[lit] = j
-            return j
         i: Id = len(self.literals)
         i1: Id = i + 1
         comp: list[Id] = self.comp
@@ -150,7 +144,7 @@ class GroundProgram:
         self.literals.append(None)
         self.sort_keys.append(None)  # made on first use (`lit_key`): most literals are never sorted
         self.sort_keys.append(None)
-        index[lit] = i
+        self.index[lit] = i
         comp.append(i1)
         comp.append(i)
         return i
@@ -169,9 +163,14 @@ class GroundProgram:
         if got is None:  # a complement not made yet
             partner = self.literals[self.comp[i]]
             assert partner is not None
-            got = self.literals[i] = partner.complement()
-            self.index[got] = i
+            got = partner.complement()
+            self._make(i, got)
         return got
+
+    def _make(self, i: Id, lit: Literal) -> None:
+        """Record the `Literal` of id ``i``, a complement not made until now."""
+        self.literals[i] = lit
+        self.index[lit] = i
 
     def add_rule(self, gr: GroundRule) -> None:
         """Append a (non-fact) ground rule, ``gr.id == len(self.rules)``, and index it."""
