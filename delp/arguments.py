@@ -80,12 +80,12 @@ class ArgumentBase:
     def sync(self) -> None:
         """Take in what the ground program gained since the last call (after `Closure.sync`).  Literals
         already in the program keep their rules: growth adds rules only for new literals."""
-        gp, base, comp = self.gp, self.closure.base, self.gp.comp
+        gp, base = self.gp, self.closure.base
         der = gp.derivable
         reach = self._reaches_conflict
         todo: list[int] = []
         for l in range(self._lits_seen, len(gp.literals)):
-            if l in der and comp[l] in der and l not in reach:
+            if l in der and l ^ 1 in der and l not in reach:
                 reach.add(l)
                 todo.append(l)
         self._lits_seen = len(gp.literals)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Iterable
 
-from .grounding import GroundProgram, GroundRule, Id
+from .grounding import GroundProgram, GroundRule, Id, RuleIds
 from .terms import RuleKind
 
 
@@ -24,7 +24,6 @@ class Closure:
     def __init__(self, gp: GroundProgram, base: Iterable[int] | None = None) -> None:
         """``base``: the given literals; ``None`` means the program's facts (and those added later)."""
         self.gp = gp
-        self.comp = gp.comp
         self._follow_facts = base is None
         self.why: dict[int, int | None] = {}  # literal -> strict rule that derived it in the base (None: given)
         self.base: set[int] = set()
@@ -67,7 +66,7 @@ class Closure:
         gp, missing = self.gp, self.missing
         base: set[Id] = self.base
         why: dict[Id, Id] = self.why
-        by_body: dict[Id, list[int]] = gp.strict_by_body
+        by_body: dict[Id, RuleIds] = gp.strict_by_body
         rules = gp.rules
         agenda.reverse()
         while agenda:
@@ -87,12 +86,12 @@ class Closure:
 
     def contradiction(self) -> tuple[int, int] | None:
         """A complementary pair in the base, if any (the first in canonical order; the atom first)."""
-        base, comp = self.base, self.comp
-        clashing = [lit for lit in base if comp[lit] in base]  # only these need the canonical order
+        base = self.base
+        clashing = [lit for lit in base if lit ^ 1 in base]  # only these need the canonical order
         if not clashing:
             return None
         lit = min(clashing, key=self.gp.lit_key)
-        c = comp[lit]
+        c = lit ^ 1
         return (lit, c) if not self.gp.lit(lit).negated else (c, lit)
 
     def _chain(self, agenda: list[int], counts: dict[int, int], d_by_body: dict[int, list[int]], relevant, goal):
@@ -186,7 +185,7 @@ class Closure:
         as an `extend` result is), and so must ``lits``.  Then only strict rules with body literals on both
         sides can add anything, so the chaining starts from ``lits`` alone and checks each rule's body
         directly: the cost is that of ``lits`` and the rules it touches, not of ``closed``."""
-        base, comp = self.base, self.comp
+        base = self.base
         gp = self.gp
         rules = gp.rules
         new: set[int] = set()
@@ -195,7 +194,7 @@ class Closure:
             lit = agenda.pop()
             if lit in new or lit in closed or lit in base:
                 continue
-            c = comp[lit]
+            c = lit ^ 1
             if c in new or c in closed or c in base:
                 return False
             new.add(lit)
@@ -213,10 +212,9 @@ class Closure:
 
     def is_consistent(self, new: frozenset[int]) -> bool:
         """Is base ∪ new free of complementary pairs (the base itself being consistent)?"""
-        comp = self.comp
         base = self.base
         for l in new:
-            c = comp[l]
+            c = l ^ 1
             if c in new or c in base:
                 return False
         return True

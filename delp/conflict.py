@@ -71,22 +71,22 @@ class Conflicts:
         got = self._disagreeing.get(h)
         if got is not None:
             return got
-        gp, base, comp = self.gp, self.closure.base, self.gp.comp
+        gp, base = self.gp, self.closure.base
         cons = self.closure.extend((h,)) | {h}
         cands: set[int] = set()
         for y in cons:
-            cands |= self.ancestors(comp[y])
+            cands |= self.ancestors(y ^ 1)
             for rid in gp.strict_by_body.get(y, ()):
                 for z in gp.rules[rid].body:
                     if z not in base and z not in cons:
                         cands |= self.ancestors(z)
         out = []
         for x in gp.sorted_literals(cands):
-            if x in base or comp[x] in base:
+            if x in base or x ^ 1 in base:
                 continue
             if not self.closure.is_consistent(self.closure.extend((x,))):
                 continue
-            if x == comp[h] or self.disagree(h, x):  # a complementary pair disagrees with no closure to compute
+            if x == h ^ 1 or self.disagree(h, x):  # a complementary pair disagrees with no closure to compute
                 out.append(x)
         got = tuple(out)
         self._disagreeing[h] = got

@@ -16,7 +16,7 @@ The result is a `GroundProgram`: literals interned as integers (with their compl
 from __future__ import annotations
 
 from itertools import product
-from typing import Any, Callable, Final, Iterator, cast, final
+from typing import Any, Callable, Final, Iterator, Union, cast, final
 
 from .budget import no_cyclic_gc
 from .builtins import Arith, holds
@@ -95,29 +95,47 @@ class GroundRule:
         return self.display.text()
 
 
+RuleIds = Union[tuple[Id, ...], list[Id]]  # rule ids in an index of `GroundProgram`: see `index_rule`
+
+
+def index_rule(index: dict[Id, RuleIds], key: Id, rid: Id) -> None:
+    """Add rule ``rid`` under ``key``: a 1-tuple for the first, a list from the second on.  (LUBM at 14
+    universities has 160,000 index entries of one rule: 5 MB less than as lists.)"""
+    got = index.get(key)
+    if got is None:
+        index[key] = (rid,)
+    elif isinstance(got, list):
+        got.append(rid)
+    else:
+        index[key] = [got[0], rid]
+
+
 class GroundProgram:
     """The ground program, indexed.  Built once per `Reasoner`; never mutated afterwards.  (A plain
     slotted class: a dataclass costs about 1 ms to create at import, at every start.)"""
 
     __slots__ = (
-        "literals", "index", "comp", "facts", "rules", "strict_by_head", "defeasible_by_head", "strict_by_body",
+        "literals", "index", "facts", "rules", "strict_by_head", "defeasible_by_head", "strict_by_body",
         "derivable", "universe", "signatures", "sort_keys", "_rule_keys", "naf",
     )
 
     def __init__(self) -> None:
-        self.literals: list[Literal | None] = []  # by id; None: a complement not made yet (`lit`)
+        # by id; None: a complement not made yet (`lit`).  A literal and its complement have ids i and i ^ 1
+        # (an even id and the next one): `complement_id`, with no table
+        self.literals: list[Literal | None] = []
         self.index: dict[Literal, int] = {}
-        self.comp: list[int] = []
         self.facts: list[int] = []
         self.rules: list[GroundRule] = []
-        self.strict_by_head: dict[int, list[int]] = {}
-        self.defeasible_by_head: dict[int, list[int]] = {}
-        self.strict_by_body: dict[int, list[int]] = {}
+        # rule ids by head / body literal: a tuple for one rule (most literals: 48 bytes, not a list's 80),
+        # a list from the second on (`index_rule`); read them as sequences
+        self.strict_by_head: dict[int, RuleIds] = {}
+        self.defeasible_by_head: dict[int, RuleIds] = {}
+        self.strict_by_body: dict[int, RuleIds] = {}
         self.derivable: set[int] = set()  # F: literals with a defeasible derivation
         self.universe: tuple[Const, ...] = ()
         self.signatures: frozenset[tuple[str, int]] = frozenset()
         # canonical order keys, independent of the order of grounding (so of the queries asked before)
-        self.sort_keys: list[tuple | None] = []  # by literal id; None until first asked
+        self.sort_keys: dict[int, tuple] = {}  # by literal id, made when first asked (`lit_key`)
         self._rule_keys: dict[int, tuple] = {}
         self.naf = False  # the program has default negation (`not L`): some rule may have assumptions
 
@@ -129,24 +147,18 @@ class GroundProgram:
 
     def intern_id(self, lit: Literal) -> Id:
         """`intern`, giving the id as the object stored (`Id`).  A literal and its complement get ids i and
-        i + 1 together (``comp``), but the complement's `Literal` is made only when it is first needed
-        (`lit`, or interned itself): most complements are never asked about (LUBM: 170,000 literals and
-        as many complements, 17 MB)."""
+        i + 1 together (i even: `complement_id`), but the complement's `Literal` is made only when it is
+        first needed (`lit`, or interned itself): most complements are never asked about (LUBM: 170,000
+        literals and as many complements, 17 MB)."""
         got: Id = self.find(lit)
         if got is not None:
             if self.literals[got] is None:  # found through its complement: made now, as ``lit`` itself
                 self._make(got, lit)
             return got
         i: Id = len(self.literals)
-        i1: Id = i + 1
-        comp: list[Id] = self.comp
         self.literals.append(lit)
         self.literals.append(None)
-        self.sort_keys.append(None)  # made on first use (`lit_key`): most literals are never sorted
-        self.sort_keys.append(None)
         self.index[lit] = i
-        comp.append(i1)
-        comp.append(i)
         return i
 
     def find(self, lit: Literal) -> int | None:
@@ -156,16 +168,21 @@ class GroundProgram:
         if got is not None:
             return got
         k = self.index.get(lit.complement())
-        return self.comp[k] if k is not None else None
+        return k ^ 1 if k is not None else None
 
     def lit(self, i: int) -> Literal:
         got = self.literals[i]
         if got is None:  # a complement not made yet
-            partner = self.literals[self.comp[i]]
+            partner = self.literals[i ^ 1]
             assert partner is not None
             got = partner.complement()
             self._make(i, got)
         return got
+
+    @staticmethod
+    def complement_id(i: int) -> int:
+        """The id of the complement of the literal of id ``i`` (made or not: `lit`)."""
+        return i ^ 1
 
     def _make(self, i: Id, lit: Literal) -> None:
         """Record the `Literal` of id ``i``, a complement not made until now."""
@@ -176,16 +193,16 @@ class GroundProgram:
         """Append a (non-fact) ground rule, ``gr.id == len(self.rules)``, and index it."""
         self.rules.append(gr)
         if gr.kind is RuleKind.STRICT:
-            self.strict_by_head.setdefault(gr.head, []).append(gr.id)
+            index_rule(self.strict_by_head, gr.head, gr.id)
             for b in gr.body:
-                self.strict_by_body.setdefault(b, []).append(gr.id)
+                index_rule(self.strict_by_body, b, gr.id)
         else:
-            self.defeasible_by_head.setdefault(gr.head, []).append(gr.id)
+            index_rule(self.defeasible_by_head, gr.head, gr.id)
 
     def lit_key(self, i: int) -> tuple:
         """A literal's place in the canonical order (predicate, arity, arguments, sign)."""
-        k = self.sort_keys[i]
-        if k is None:
+        k = self.sort_keys.get(i)
+        if k is None:  # made on first use: most literals are never sorted
             k = self.sort_keys[i] = self.lit(i).sort_key()
         return k
 
@@ -197,7 +214,7 @@ class GroundProgram:
         if got is None or got[0] is not r:
             keys, k = self.sort_keys, self.lit_key
             got = self._rule_keys[rid] = (
-                r, (r.source_index, keys[r.head] or k(r.head), tuple([keys[b] or k(b) for b in r.body]))
+                r, (r.source_index, keys.get(r.head) or k(r.head), tuple([keys.get(b) or k(b) for b in r.body]))
             )
         return got[1]
 
@@ -205,11 +222,11 @@ class GroundProgram:
         keys = self.sort_keys
         if type(ids) is not list and type(ids) is not tuple and type(ids) is not set and type(ids) is not frozenset:
             ids = list(ids)
-        try:  # a key not made yet is None, and comparing it raises (every item of two or more is compared)
+        try:  # a key not made yet is missing
             return sorted(ids, key=keys.__getitem__)
-        except TypeError:
+        except KeyError:
             for i in ids:
-                if keys[i] is None:
+                if i not in keys:
                     self.lit_key(i)
             return sorted(ids, key=keys.__getitem__)
 
@@ -753,9 +770,9 @@ def _ground(program: Program, max_rules: int, strict_only: bool, tick: Callable[
     count = 0  # instances found (the budget)
     gp_rules = gp.rules
     # the ids stored as the objects they were made as (`Id`)
-    strict_by_head: dict[Id, list[Id]] = gp.strict_by_head
-    strict_by_body: dict[Id, list[Id]] = gp.strict_by_body
-    defeasible_by_head: dict[Id, list[Id]] = gp.defeasible_by_head
+    strict_by_head: dict[Id, RuleIds] = gp.strict_by_head
+    strict_by_body: dict[Id, RuleIds] = gp.strict_by_body
+    defeasible_by_head: dict[Id, RuleIds] = gp.defeasible_by_head
     facts: list[Id] = gp.facts
     strict = RuleKind.STRICT
 
@@ -836,24 +853,12 @@ def _ground(program: Program, max_rules: int, strict_only: bool, tick: Callable[
         gid: Id = len(gp_rules)
         seen_rules[ident] = gid
         gp_rules.append(GroundRule(gid, hid, body, kind, display, plan.index, rule.label, assumed))
-        if kind is strict:  # `GroundProgram.add_rule`, inline
-            got = strict_by_head.get(hid)
-            if got is None:
-                strict_by_head[hid] = [gid]
-            else:
-                got.append(gid)
+        if kind is strict:  # `GroundProgram.add_rule`
+            index_rule(strict_by_head, hid, gid)
             for b in body:
-                got = strict_by_body.get(b)
-                if got is None:
-                    strict_by_body[b] = [gid]
-                else:
-                    got.append(gid)
+                index_rule(strict_by_body, b, gid)
         else:
-            got = defeasible_by_head.get(hid)
-            if got is None:
-                defeasible_by_head[hid] = [gid]
-            else:
-                got.append(gid)
+            index_rule(defeasible_by_head, hid, gid)
 
     def join(
         plan: _Plan,

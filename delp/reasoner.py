@@ -241,7 +241,7 @@ class Reasoner:
                 self.meter.stop_query()
         gp = self.gp
         lid = gp.find(lit)
-        return lid is not None and (lid in gp.derivable or gp.comp[lid] in gp.derivable)
+        return lid is not None and (lid in gp.derivable or lid ^ 1 in gp.derivable)
 
     @staticmethod
     def _is_builtin(lit: Literal) -> bool:
@@ -338,7 +338,7 @@ class Reasoner:
             base = self.closure.base
             if lid in base:
                 return Status.YES
-            return Status.NO if self.gp.comp[lid] in base else None
+            return Status.NO if lid ^ 1 in base else None
         pi = self._pi or {}
         values = lit.values()
         if values in pi.get((lit.predicate, lit.arity, lit.negated), ()):
@@ -382,7 +382,7 @@ class Reasoner:
             self._searched_as(lit, Status.UNDECIDED)
             return Answer(lit, Status.UNDECIDED, (), (), None, (), full)
         pro = self.args.arguments(lid)
-        con = self.args.arguments(self.gp.comp[lid])
+        con = self.args.arguments(lid ^ 1)
         trees: list[TreeNode] = []
         status = Status.UNDECIDED
         warranting: Argument | None = None

@@ -71,14 +71,16 @@ def test_schematic_facts_and_presumptions():
 def test_complements_are_interned_in_pairs_and_made_when_first_asked():
     gp = g("p(a). ~q(a) -< p(a).")
     n = len(gp.literals)
-    assert n % 2 == 0 and all(gp.comp[gp.comp[i]] == i and gp.comp[i] != i for i in range(n))
+    assert n % 2 == 0  # ids come in pairs: i and i ^ 1 (its complement, found without interning)
+    made = [i for i in range(n) if gp.literals[i] is not None]
+    assert made and all(gp.find(gp.literals[i].complement()) == gp.complement_id(i) for i in made)
     pa = Literal("p", (Const("a"),))
     i = gp.find(pa)
-    assert gp.literals[gp.comp[i]] is None  # ~p(a): an id, no literal yet (nothing asked about it)
-    assert gp.find(pa.complement()) == gp.comp[i] and len(gp.literals) == n  # found, not interned anew
-    assert gp.intern(pa.complement()) == gp.comp[i] and gp.literals[gp.comp[i]] == pa.complement()
+    assert gp.literals[gp.complement_id(i)] is None  # ~p(a): an id, no literal yet (nothing asked about it)
+    assert gp.find(pa.complement()) == gp.complement_id(i) and len(gp.literals) == n  # found, not interned anew
+    assert gp.intern(pa.complement()) == gp.complement_id(i) and gp.literals[gp.complement_id(i)] == pa.complement()
     for i in range(n):
-        assert gp.lit(gp.comp[i]) == gp.lit(i).complement()
+        assert gp.lit(gp.complement_id(i)) == gp.lit(i).complement()
     assert len(gp.literals) == n and all(l is not None for l in gp.literals)
     assert gp.find(Literal("r", (Const("a"),))) is None and len(gp.literals) == n
 
