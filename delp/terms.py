@@ -162,7 +162,9 @@ class Literal:
         self.predicate: Final = predicate
         self.args: Final = args
         self.negated: Final = negated
-        self._hash: Final = hash((predicate, args, negated))  # a key of many dicts: hashed once
+        # a key of many dicts: hashed once; two bits shorter than a hash, so that the compiled build keeps it
+        # unboxed (a native int holds 63 bits): a boxed one is an int object of 32 bytes per literal
+        self._hash: Final = hash((predicate, args, negated)) >> 2
 
     def __hash__(self) -> int:
         return self._hash
@@ -482,7 +484,9 @@ class Rule:
     takes no part in equality or hashing, so that a program equals its re-parse from any file.
     """
 
-    __slots__ = ("head", "body", "kind", "label", "position")
+    # the position is kept as its parts, not as a `Position` (made when asked): a knowledge base of 100,000
+    # facts holds as many rules, and a position object would be 64 bytes more for each
+    __slots__ = ("head", "body", "kind", "label", "_source", "_line", "_column")
 
     def __init__(
         self,
@@ -496,7 +500,15 @@ class Rule:
         self.body: Final = body
         self.kind: Final = kind
         self.label: Final = label
-        self.position: Final = position
+        self._source: Final[str | None] = None if position is None else position.source
+        self._line: Final[int] = 0 if position is None else position.line
+        self._column: Final[int] = 0 if position is None else position.column
+
+    @property
+    def position(self) -> Position | None:
+        """Where the rule was written (None for a rule made by a program, not read)."""
+        source = self._source
+        return None if source is None else Position(source, self._line, self._column)
 
     def __eq__(self, other: object) -> bool:
         if self is other:
