@@ -45,6 +45,16 @@ ROOT = Path(__file__).resolve().parent.parent
 TITLE = "## Start-up (whole process)"
 TARGET = 'delp query programs/paper/example1.delp "choose(box1)"'
 RATIO_TARGET = 3.0
+# what the stack puts under the target, each a whole process: the console script pip writes imports `re`
+# before anything of delp's; click is the CLI's library; dataclasses (with the inspect module it imports)
+# is the public API's value classes; then delp's engine, and its command line
+FLOORS = [
+    'python -c "import re"',
+    'python -c "import re, click"',
+    'python -c "import re, dataclasses"',
+    'python -c "import re, delp"',
+    'python -c "import re, delp.cli.main"',
+]
 
 
 def readme_commands() -> list[str]:
@@ -217,6 +227,7 @@ def report(repeat: int = 10) -> list[str]:
         cwd = Path(tmp)
         (cwd / "programs").symlink_to(ROOT / "programs")
         results = [measure(c, cwd, repeat) for c in commands]
+        floors = [measure(c, cwd, repeat) for c in FLOORS]
         dropped = _drop_bytecode()
         nobc = measure(TARGET, cwd, repeat, dont_write_bytecode=True)
     base = statistics.median(r["base"] for r in results)
@@ -232,6 +243,8 @@ def report(repeat: int = 10) -> list[str]:
     rows.append(row(nobc, f"`{TARGET}`, with PYTHONDONTWRITEBYTECODE=1"
                     + (" and no byte-code of delp's own modules (an editable install where it was always set: "
                        "each start compiles them)" if dropped else "")))
+    floor_rows = [row(r, f"`{r['command']}`") for r in floors]
+    click_floor = next(r for r in floors if r["command"] == 'python -c "import re, click"')
     total, imports = importtime()
     met = "met" if target["cpu_ratio"] <= RATIO_TARGET else "not met"
     lines = [
@@ -252,6 +265,16 @@ def report(repeat: int = 10) -> list[str]:
         "| command | wall ms | CPU ms | CPU ratio to `python -c pass` | wall ratio | exit |",
         "|---|---|---|---|---|---|",
         *rows,
+        "",
+        "What the stack puts under the target, each a whole process measured the same way: the console "
+        "script that pip writes for `delp` imports `re` before anything of delp's; the command line is "
+        "click's; the public API's value classes are dataclasses (the dataclasses module imports inspect). "
+        f"With click imported at all, a process is already {click_floor['cpu_ratio']:.1f}x `python -c pass` "
+        f"in CPU time: the {RATIO_TARGET:.0f}x target would need a `delp query` that does not import click.",
+        "",
+        "| process | wall ms | CPU ms | CPU ratio to `python -c pass` | wall ratio | exit |",
+        "|---|---|---|---|---|---|",
+        *floor_rows,
         "",
         "Where the imports' time goes: `python -X importtime -c \"import delp.cli.main\"`, the modules' own "
         "(self) times summed per package — delp's, lark's, click's modules together, the standard library's "

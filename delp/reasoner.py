@@ -444,7 +444,8 @@ class Reasoner:
         Found from F, the literals with a defeasible derivation (an instance with an argument on either
         side has it, or its complement has), through an index by predicate — with demand grounding, after
         demanding the query's pattern as one call — so the time grows with those instances, not with
-        |constants|^variables.  A built-in query is enumerated (`instances`)."""
+        |constants|^variables; each is then kept if it or its complement has an argument (F ignores
+        consistency with Π).  A built-in query is enumerated (`instances`)."""
         lit = self.parse(query)
         vars_ = lit.variables()
         if not vars_:
@@ -475,8 +476,29 @@ class Reasoner:
                 if written or (self._arith and all(c in self._constants or type(c.value) is int
                                                    for c in binding.values())):
                     found.setdefault(tuple(natural_key(binding[v]) for v in vars_), (inst, written))
+        # F ignores consistency: a member may have no argument on either side (q(a) -< p(a) with
+        # ~p(X) <- q(X) and the fact p(a)); such an instance is one of the others
+        argued = self._argued([inst for inst, _ in found.values()])
+        found = {k: v for k, v in found.items() if v[0] in argued}
         listed = [found[k][0] for k in sorted(found)]
         return Instances(listed, total - sum(1 for _, w in found.values() if w), Status.UNDECIDED)
+
+    def _argued(self, lits: list[Literal]) -> set[Literal]:
+        """Those of ``lits`` that have an argument for them or for their complement (counted against the
+        budget as a query is: `arguments`)."""
+        out: set[Literal] = set()
+        gp = self.gp
+        self.meter.start_query()
+        try:
+            with no_cyclic_gc():
+                for l in lits:
+                    self._demand(l)
+                    lid = gp.find(l)
+                    if lid is not None and (self.args.arguments(lid) or self.args.arguments(lid ^ 1)):
+                        out.add(l)
+        finally:
+            self.meter.stop_query()
+        return out
 
     def _f_literals(self, key: tuple, pattern: tuple) -> list[tuple]:
         """The argument values of the literals of F with ``key`` (raw values): with demand grounding,

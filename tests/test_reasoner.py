@@ -232,6 +232,20 @@ def test_the_other_instances_are_counted_not_built():
         assert [str(l) for l in listed] == ["p(k1, k2)", "p(k2, k3)"] and others == 2_000 ** 2 - 2
 
 
+@pytest.mark.parametrize("grounding", ["full", "demand"])
+def test_a_literal_of_f_with_no_consistent_argument_is_not_listed(grounding):
+    # q(a) -< p(a) is a derivation (q(a) is in F), but Π ∪ {q(a) -< p(a)} derives ~p(a) against the fact
+    # p(a): not an argument (Def. 3.1, consistency), and nothing derives ~q(a).  {q(b) -< r(b)} is one:
+    # the ~p(b) it leads to contradicts nothing (p(b) is no fact).  The universe {a, b}: one other.
+    text = "p(a). r(b). ~p(X) <- q(X). q(X) -< p(X). q(X) -< r(X)."
+    r = Reasoner(Program.from_text(text), grounding=grounding)
+    listed, others, status = r.instances_with_arguments("q(X)")
+    assert [str(l) for l in listed] == ["q(b)"] and others == 1 and status is Status.UNDECIDED
+    a = r.query("q(a)")
+    assert not a.arguments and not a.complement_arguments and a.status is Status.UNDECIDED
+    _law_of_listed_instances(r, "q(X)")
+
+
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.data())
 def test_listed_instances_law_on_random_programs(data):
