@@ -26,6 +26,12 @@ from .grounding import GroundProgram
 from .support import Family, flat, solve
 
 
+def _pair(i: int, j: int) -> int:
+    """One int for the ordered pair of argument ids (i, j) >= 0 (Cantor's pairing: one-to-one)."""
+    s = i + j
+    return (s * (s + 1) >> 1) + j
+
+
 class Criterion(Protocol):
     name: str
 
@@ -50,8 +56,9 @@ class GeneralizedSpecificity:
         self._strict_rules_for: dict[int, list[tuple[tuple[int, ...], None]]] = {}
         self._global: dict[int, Family] = {}  # families using Π_G only (valid where A plays no part)
         self._nt: dict[int, Family] = {}
-        self._cache: dict[tuple[int, int], bool] = {}
-        self._at_least: dict[tuple[int, int], bool] = {}
+        # memos by pair of argument ids, as one int (`_pair`): no tuple and no boxed id per entry
+        self._cache: dict[int, bool] = {}
+        self._at_least: dict[int, bool] = {}
         self._activates: dict[tuple[int, frozenset[int]], bool] = {}
         self._shapes: dict[int, tuple[tuple[int, ...], frozenset[int]]] = {}
         self._ancestors: dict[int, frozenset[int]] = {}  # strict ancestors over Π_G (no facts)
@@ -245,7 +252,7 @@ class GeneralizedSpecificity:
     def at_least(self, a: Arg, b: Arg) -> bool:
         """a ⪰ b: every non-trivial activation set of a activates b.  Memoized: ``better(a, b)`` and
         ``better(b, a)`` — a defeater is compared both ways — share both directions."""
-        key = (a.id, b.id)
+        key = _pair(a.id, b.id)
         got = self._at_least.get(key)
         if got is None:
             w = self._witness(a)
@@ -280,7 +287,7 @@ class GeneralizedSpecificity:
         return got
 
     def better(self, a: Arg, b: Arg) -> bool:
-        key = (a.id, b.id)
+        key = _pair(a.id, b.id)
         got = self._cache.get(key)
         if got is None:
             self.comparisons += 1
@@ -334,7 +341,7 @@ class RulePriority:
         self.gp = gp
         self.higher = higher
         self.meter = meter
-        self._cache: dict[tuple[int, int], bool] = {}
+        self._cache: dict[int, bool] = {}
 
     def sync(self) -> None:
         pass
@@ -355,7 +362,7 @@ class RulePriority:
         return False
 
     def better(self, a: Arg, b: Arg) -> bool:
-        key = (a.id, b.id)
+        key = _pair(a.id, b.id)
         got = self._cache.get(key)
         if got is None:
             self.meter.comparisons += 1

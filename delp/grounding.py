@@ -256,7 +256,12 @@ def keep_instance(gp: "GroundProgram", seen: dict, ident, gr: "GroundRule", firs
         return True
     if rid >= first_id and rid >= 0:
         old = gp.rules[rid]
-        if instance_key(gr.source_index, gr.display.body) < instance_key(old.source_index, old.display.body):
+        # the program rules' order decides first: the bodies' display forms (each a `Rule` made for the
+        # purpose, and its literals' sort keys) only between two instances of one program rule
+        if gr.source_index < old.source_index or (
+            gr.source_index == old.source_index
+            and instance_key(gr.source_index, gr.display.body) < instance_key(old.source_index, old.display.body)
+        ):
             gp.rules[rid] = GroundRule(
                 rid, gr.head, gr.body, gr.kind, gr.display, gr.source_index, gr.label, gr.assumptions
             )
