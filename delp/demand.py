@@ -346,7 +346,9 @@ class DemandGrounder:
         # the head's key and values)
         self._pending: list[tuple[int, Any, Key, tuple]] = []
         self._lit_ids: dict[tuple[Key, tuple], int] = {}
-        self._seen_rules: dict = {}  # (kind, head, body set) -> rule id (-1: a fact)
+        # (kind, head, body ids sorted[, assumptions sorted]) -> rule id (-1: a fact); sorted tuples, not
+        # frozensets: a tuple of two ids is a fifth of the memory, and quicker to make, hash and free
+        self._seen_rules: dict = {}
         self.instances = 0
         self._round = 0
 
@@ -752,7 +754,7 @@ class DemandGrounder:
             if binding is _IN_F:  # a literal of F whose instance is not kept (`_emit`)
                 continue
             if binding is None:  # a ground fact
-                ident: tuple = (RuleKind.FACT, hid, frozenset())
+                ident: tuple = (RuleKind.FACT, hid, ())
                 if ident not in self._seen_rules:
                     self._seen_rules[ident] = -1
                     gp.facts.append(hid)
@@ -767,14 +769,14 @@ class DemandGrounder:
             kind = rule.kind
             if kind is RuleKind.STRICT and not body_ids:
                 kind = RuleKind.FACT
-            ident = (kind, hid, frozenset(body_ids))
+            ident = (kind, hid, tuple(sorted(body_ids)) if len(body_ids) > 1 else tuple(body_ids))
             assumed: tuple[int, ...] = ()
             naf = self._naf.get(ri)
             if naf:
                 assumed = tuple(dict.fromkeys(
                     self._intern(nk, tuple([x if is_c else binding[x] for is_c, x in terms])) for nk, terms in naf
                 ))
-                ident = (kind, hid, frozenset(body_ids), frozenset(assumed))
+                ident = (kind, hid, ident[2], tuple(sorted(assumed)))
             if kind is RuleKind.FACT:
                 if ident not in self._seen_rules:
                     self._seen_rules[ident] = -1
