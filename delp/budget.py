@@ -7,7 +7,7 @@ import os
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Callable, Iterator
+from typing import Callable, Iterator, final
 
 from .errors import BudgetExceeded, Interrupted
 from .interrupts import let_handlers_run
@@ -58,6 +58,7 @@ class Meter:
     __slots__ = (
         "budget", "arguments", "supports", "candidates", "tree_nodes", "tree_nodes_total", "comparisons",
         "deadline", "interrupted", "memory_base", "memory_peak", "_memory_cap", "_next_memory",
+        "_batches", "_batch_deadline", "_batch_memory",
     )
 
     def __init__(self, budget: Budget) -> None:
@@ -76,25 +77,101 @@ class Meter:
         self.memory_peak = 0  # the largest growth seen over that, in bytes (statistics)
         self._memory_cap = float("inf")
         self._next_memory = float("inf")
+        # a batch of queries (`batch`): nesting depth, its deadline, the resident bytes at its start (-1:
+        # not measured)
+        self._batches = 0
+        self._batch_deadline = float("inf")
+        self._batch_memory = -1
 
     def __repr__(self) -> str:
         return (f"Meter(arguments={self.arguments}, candidates={self.candidates}, tree_nodes={self.tree_nodes}, "
                 f"comparisons={self.comparisons})")
 
     def start_query(self) -> None:
-        """Start the budgets of one query, or of loading: the clock, the memory baseline, interrupts."""
+        """Start the budgets of one query, or of loading: the clock, the memory baseline, interrupts.
+        Inside a batch (`batch`) the clock and the baseline are the batch's, and a batch already over its
+        time or memory stops here, before the query does any work."""
         self.tree_nodes = 0
-        self.interrupted = False
         now = time.monotonic()
-        self.deadline = now + self.budget.seconds
-        if resident_bytes is not None and self.budget.max_memory_mb != float("inf"):
-            self.memory_base = resident_bytes()
+        measured = resident_bytes is not None and self.budget.max_memory_mb != float("inf")
+        if not self._batches:
+            self.interrupted = False
+            self.deadline = now + self.budget.seconds
+            if measured:
+                self.memory_base = resident_bytes()  # type: ignore[misc]  # measured: known
+                self._memory_cap = self.budget.max_memory_mb * 1024 * 1024
+                self._next_memory = now + MEMORY_CHECK_SECONDS
+            return
+        if self.interrupted:  # an interrupt between two queries of a batch stops the batch
+            raise Interrupted()
+        if now > self._batch_deadline:
+            raise self._out_of_time()
+        self.deadline = self._batch_deadline
+        if measured and self._batch_memory >= 0:
+            self.memory_base = self._batch_memory
             self._memory_cap = self.budget.max_memory_mb * 1024 * 1024
             self._next_memory = now + MEMORY_CHECK_SECONDS
+            self._check_memory(resident_bytes())  # type: ignore[misc]  # measured: known
 
     def stop_query(self) -> None:
+        """End one query's budgets (inside a batch, the batch's clock keeps running for the work between
+        its queries)."""
+        if self._batches:
+            self.deadline = self._batch_deadline
+            return
         self.deadline = float("inf")
         self._next_memory = float("inf")
+
+    def batch(self) -> "Batch":
+        """A context manager: the queries (and loading, and other metered work) inside it share one time
+        budget and one memory budget, counted from its start — ``Budget.seconds`` and ``max_memory_mb``
+        bound the batch as a whole, as a server bounds one request.  The count budgets (tree nodes,
+        arguments, ...) stay as they are.  Nested batches are one: the outermost."""
+        return Batch(self)
+
+    def start_batch(self) -> None:
+        if not self._batches:
+            self.interrupted = False
+            now = time.monotonic()
+            self._batch_deadline = now + self.budget.seconds
+            if resident_bytes is not None and self.budget.max_memory_mb != float("inf"):
+                self._batch_memory = resident_bytes()
+                self.memory_base = self._batch_memory
+                self._memory_cap = self.budget.max_memory_mb * 1024 * 1024
+                self._next_memory = now + MEMORY_CHECK_SECONDS
+            self.deadline = self._batch_deadline
+        self._batches += 1
+
+    def stop_batch(self) -> None:
+        self._batches -= 1
+        if not self._batches:
+            self._batch_deadline = float("inf")
+            self._batch_memory = -1
+            self.deadline = float("inf")
+            self._next_memory = float("inf")
+
+    def _out_of_time(self) -> BudgetExceeded:
+        if self._batches:
+            return BudgetExceeded("seconds per batch of queries (one server request)", self.budget.seconds,
+                                  "raise --max-seconds, or ask fewer queries at once")
+        return BudgetExceeded("seconds per query", self.budget.seconds, "raise --max-seconds, or simplify the program")
+
+    def _check_memory(self, rss: int) -> None:
+        grown = rss - self.memory_base
+        if grown > self.memory_peak:
+            self.memory_peak = grown
+        if grown > self._memory_cap:
+            if self._batches:
+                raise BudgetExceeded(
+                    "memory (MiB the process grew by in one batch of queries: one server request)",
+                    self.budget.max_memory_mb,
+                    "raise --max-memory, or ask fewer queries at once",
+                )
+            raise BudgetExceeded(
+                "memory (MiB the process grew by in one query or load)",
+                self.budget.max_memory_mb,
+                "raise --max-memory, or bind more of the query or program",
+            )
 
     def tick_time(self) -> None:
         """Check the interrupt flag, the clock and (every `MEMORY_CHECK_SECONDS`) the memory budget.
@@ -104,18 +181,10 @@ class Meter:
             raise Interrupted()
         now = time.monotonic()
         if now > self.deadline:
-            raise BudgetExceeded("seconds per query", self.budget.seconds, "raise --max-seconds, or simplify the program")
+            raise self._out_of_time()
         if now >= self._next_memory:
             self._next_memory = now + MEMORY_CHECK_SECONDS
-            grown = resident_bytes() - self.memory_base  # type: ignore[misc]  # set only where it is known
-            if grown > self.memory_peak:
-                self.memory_peak = grown
-            if grown > self._memory_cap:
-                raise BudgetExceeded(
-                    "memory (MiB the process grew by in one query or load)",
-                    self.budget.max_memory_mb,
-                    "raise --max-memory, or bind more of the query or program",
-                )
+            self._check_memory(resident_bytes())  # type: ignore[misc]  # set only where it is known
 
     def add_arguments(self, n: int) -> None:
         self.arguments += n
@@ -153,6 +222,22 @@ class Meter:
             raise BudgetExceeded("dialectical-tree nodes per query", self.budget.max_tree_nodes, "raise --max-tree-nodes")
         if self.tree_nodes & 255 == 0:
             self.tick_time()
+
+
+@final
+class Batch:
+    """`Meter.batch`'s context manager."""
+
+    __slots__ = ("meter",)
+
+    def __init__(self, meter: Meter) -> None:
+        self.meter = meter
+
+    def __enter__(self) -> None:
+        self.meter.start_batch()
+
+    def __exit__(self, *exc: object) -> None:
+        self.meter.stop_batch()
 
 
 @contextmanager

@@ -16,7 +16,7 @@ from typing import Iterable, NamedTuple
 
 from .answers import Answer, Argument, NonDefeat, Status, Step, TreeNode
 from .arguments import Arg, ArgumentBase
-from .budget import Budget, Meter, no_cyclic_gc
+from .budget import Batch, Budget, Meter, no_cyclic_gc
 from .closure import Closure
 from .conflict import Conflicts
 from .consistency import consequences
@@ -291,6 +291,18 @@ class Reasoner:
         if not explain and not keep_trees:
             self._plain[(lit, full)] = got
         return got
+
+    def batch(self) -> Batch:
+        """A context manager: the queries asked inside it share one time budget and one memory budget —
+        ``Budget.seconds`` and ``max_memory_mb`` bound them together, from the batch's start, instead of
+        each query on its own (as `delp serve` bounds one request).  A batch already out of time or memory
+        stops the next query before it starts; an interrupt between two of its queries stops the next.
+        The count budgets (tree nodes, arguments, ...) stay per query::
+
+            with reasoner.batch():
+                answers = [reasoner.query(q) for q in queries]
+        """
+        return self.meter.batch()
 
     def status(self, query: str | Literal) -> Status:
         """The status of a ground query, alone: the same as ``query(query).status``, without the

@@ -97,3 +97,67 @@ def test_a_long_specificity_comparison_reads_the_clock_too():
     # without the interrupt it completes: {x1, x2, x3, x4} activates c's argument and not ~c's, which needs
     # y1_1; {y1_1} activates ~c's and not c's: neither is more specific
     assert fresh.better(a2, b2) is False and fresh.better(b2, a2) is False
+
+
+# --- batches: one time and one memory budget for several queries (a server request) ---------------
+def test_a_batch_shares_one_deadline(monkeypatch):
+    import time
+
+    now = [1000.0]
+    monkeypatch.setattr(time, "monotonic", lambda: now[0])
+    r = Reasoner(Program.from_files([EX2]), budget=Budget(seconds=10))
+    with r.batch():
+        assert r.query("choose(box2)").status.value == "YES"  # at 1000 s: the batch ends at 1010 s
+        now[0] = 1006.0
+        r.query("choose(box1)")  # 6 s in: each query alone would have 10 s of its own
+        now[0] = 1011.0  # 11 s in: the batch is out of time, and the next query stops before any work
+        with pytest.raises(BudgetExceeded) as e:
+            r.query("choose(box3)")
+    assert "seconds per batch of queries" in str(e.value) and "hint:" in str(e.value)
+    # outside the batch each query has its own 10 s again (choose(box3) at 1011 s: ends at 1021 s)
+    assert r.query("choose(box3)").status.value == "UNDECIDED"  # as programs/paper/example2.delp states
+
+
+def test_without_a_batch_each_query_has_its_own_deadline(monkeypatch):
+    import time
+
+    now = [1000.0]
+    monkeypatch.setattr(time, "monotonic", lambda: now[0])
+    r = Reasoner(Program.from_files([EX2]), budget=Budget(seconds=10))
+    statuses = []
+    for q in ("choose(box2)", "choose(box1)", "choose(box3)"):
+        statuses.append(r.query(q).status.value)  # raises if a query is over its own 10 s
+        now[0] += 6.0  # 18 s over three queries, 6 s between each two: none is over its own 10 s
+    assert statuses == ["YES", "UNDECIDED", "UNDECIDED"]  # example2.delp's expected answers
+
+
+def test_a_batch_shares_one_memory_budget(monkeypatch):
+    import delp.budget as budget_module
+
+    if budget_module.resident_bytes is None:
+        pytest.skip("this platform does not tell the resident memory cheaply")
+    rss = [500 * 2**20]
+    monkeypatch.setattr(budget_module, "resident_bytes", lambda: rss[0])
+    r = Reasoner(Program.from_files([EX2]), budget=Budget(max_memory_mb=100))
+    with r.batch():  # measured from 500 MiB
+        r.query("choose(box2)")
+        rss[0] = 560 * 2**20  # the batch has grown by 60 MiB: each query would start from here alone
+        r.query("choose(box1)")
+        rss[0] = 610 * 2**20  # 110 MiB over the batch's start
+        with pytest.raises(BudgetExceeded) as e:
+            r.query("choose(box3)")
+    assert "one batch of queries" in str(e.value)
+    assert r.query("choose(box3)").status.value == "UNDECIDED"  # alone: measured from 610 MiB
+
+
+def test_an_interrupt_between_the_queries_of_a_batch_stops_the_next():
+    from delp import Interrupted
+
+    r = Reasoner(Program.from_files([EX2]))
+    with r.batch():
+        r.query("choose(box2)")
+        r.interrupt()
+        with pytest.raises(Interrupted):
+            r.query("choose(box1)")
+    r.interrupt()  # outside a batch: cleared when the next query starts, as before
+    assert r.query("choose(box1)").status.value == "UNDECIDED"

@@ -174,6 +174,34 @@ def test_a_budget_exceeded_is_503_with_the_budgets_message(client):
     assert ok.status_code == 200 and ok.json()["results"][0]["answer"] == "YES"
 
 
+def test_the_queries_of_a_request_share_one_memory_budget(client, monkeypatch):
+    # the resident memory seems to grow by 40 MiB at each reading: read when the request's batch starts and
+    # at the start of each of its queries, it is 120 MiB over the request's start by the third query, over
+    # the request's 100 MiB (each query measured from its own start would not be: that is Budget's test)
+    import delp.budget as budget_module
+
+    if budget_module.resident_bytes is None:
+        pytest.skip("this platform does not tell the resident memory cheaply")
+    rss = [0]
+
+    def growing() -> int:
+        rss[0] += 40 * 2**20
+        return rss[0]
+
+    monkeypatch.setattr(budget_module, "resident_bytes", growing)
+    # five queries, each searched (an answer memoized would be read without starting a query)
+    queries = ["choose(box1)", "choose(box2)", "~choose(box1)", "~choose(box2)", "pref(box1, box2)"]
+    r = client.post("/query", json={"queries": queries, "context": CONTEXT, "budget": {"max_memory": 100}})
+    assert r.status_code == 503
+    err = r.json()["error"]
+    assert err["kind"] == "budget_exceeded" and "one batch of queries" in err["what"] and err["limit"] == 100
+    monkeypatch.undo()
+    ok = client.post("/query", json={"queries": queries, "context": CONTEXT, "budget": {"max_memory": 100}})
+    # unpatched, the same request is answered, as `delp query --json` answers it
+    assert ok.status_code == 200
+    assert ok.json() == cli_json("query", RULES, *queries, "--json", *cli_context_args(CONTEXT))
+
+
 def test_a_request_may_lower_the_budgets_but_never_raise_them():
     server = Budget(max_tree_nodes=100, seconds=10.0)
     assert clamp(server, {"max_tree_nodes": 5}).max_tree_nodes == 5
