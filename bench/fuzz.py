@@ -319,6 +319,7 @@ class Stats:
     cli_codes: Counter = field(default_factory=Counter)
     failures: Counter = field(default_factory=Counter)
     peaks_kb: list = field(default_factory=list)  # the command-line runs' peak resident size
+    cli_too_long: int = 0  # inputs not run through the command line: a query longer than one argument may be
     grown_mb: float = 0.0  # the largest in-process growth
 
 
@@ -391,12 +392,16 @@ def in_process(case: Case, st: Stats) -> list[str]:
 
 
 CLI_BASE_KB: list[int] = []
+MAX_ARG_BYTES = 128 * 1024  # Linux's MAX_ARG_STRLEN: the longest single argument exec accepts
 
 
 def through_cli(case: Case, file: Path | None, st: Stats) -> list[str]:
     bad: list[str] = []
     target = case.path if case.path is not None else str(file)
     args = [sys.executable, "-P", "-m", "delp", "query", target, *case.queries[:1], *CLI_BUDGET, *case.cli_args]
+    if any(len(os.fsencode(a)) >= MAX_ARG_BYTES for a in args):
+        st.cli_too_long += 1  # Linux refuses a single argument this long (E2BIG): no command line can say it
+        return bad
     out = tempfile.NamedTemporaryFile(prefix="fuzz-time", delete=False)
     out.close()
     cmd = [TIME, "-f", "%M", "-o", out.name, *args] if TIME else args
@@ -525,7 +530,8 @@ def report(stats: dict[str, Stats], a, seconds: float, base: Stats) -> None:
     for cls, st in stats.items():
         codes = ", ".join(f"{k}: {v}" for k, v in sorted(st.cli_codes.items()))
         peaks = f"{statistics.median(st.peaks_kb) / 1024:.0f} / {max(st.peaks_kb) / 1024:.0f}" if st.peaks_kb else "-"
-        print(f"| {cls} | {st.tried} | {st.cli} | {codes} | {peaks} | {st.grown_mb:.0f} | {sum(st.failures.values())} |")
+        cli = f"{st.cli} ({st.cli_too_long} too long for a command line)" if st.cli_too_long else f"{st.cli}"
+        print(f"| {cls} | {st.tried} | {cli} | {codes} | {peaks} | {st.grown_mb:.0f} | {sum(st.failures.values())} |")
     print("\n## Outcomes per class (in process: one per query, or one for an error when loading)\n")
     for cls, st in stats.items():
         shown = "; ".join(f"{k} {v}" for k, v in st.outcomes.most_common())
