@@ -55,6 +55,7 @@ from delp import (
     Reasoner,
     no_cyclic_gc,
 )
+import delp.budget as budget_module
 from delp.source import DEFAULT_MAX_INPUT_BYTES
 
 from .answering import Unlisted, answer_queries, contextual
@@ -65,6 +66,7 @@ log = logging.getLogger("delp.server")
 DEFAULT_MAX_BODY_BYTES = 1024 * 1024
 DEFAULT_MAX_QUERIES = 1000
 BASE_REASONERS = 4  # reasoners kept per process for request budgets lower than the server's
+HELD_BUDGETS = 2  # memory budgets the process may keep between requests over what loading left (`Engine._trim`)
 CONFIG_ENV = "DELP_SERVE_CONFIG"  # how `delp serve --workers N` hands the configuration to its processes
 
 # the request's "budget" keys: the command line's option names (without "--"), and the `Budget` fields
@@ -235,6 +237,11 @@ class Engine:
         self._lowered: OrderedDict[Budget, Reasoner] = OrderedDict()
         self.lock = threading.Lock()
         self._running: Reasoner | None = None  # the reasoner answering now (for `interrupt`)
+        # what the process may keep between requests (the memo tables of its reasoners, their contexts'
+        # reasoners) over what loading left: `HELD_BUDGETS` times the memory budget; past it the reasoners
+        # are dropped after the request (`_trim`), so that many requests cannot add up what one may not
+        self._loaded_bytes = budget_module.resident_bytes() if budget_module.resident_bytes is not None else None
+        self.trims = 0  # times the reasoners were dropped for memory (statistics, tests)
         text = str(self.program)
         self.info = {
             "files": list(config.files),
@@ -281,6 +288,21 @@ class Engine:
                 raise
             finally:
                 self._running = None
+                self._trim()
+
+    def _trim(self) -> None:
+        """After a request: if the process holds more than `HELD_BUDGETS` memory budgets over what loading
+        left, drop the reasoners (their memos go; the next request starts afresh)."""
+        cap = self.config.budget.max_memory_mb
+        read = budget_module.resident_bytes
+        if read is None or self._loaded_bytes is None or cap == float("inf"):
+            return
+        held = read() - self._loaded_bytes
+        if held > HELD_BUDGETS * cap * 1024 * 1024:
+            self.trims += 1
+            log.warning("the reasoners hold %.0f MiB over the loaded program (more than %g x --max-memory): "
+                        "dropped, the next request starts afresh", held / 2**20, HELD_BUDGETS)
+            self._forget()
 
     def interrupt(self) -> None:
         """Stop the request under way at its next budget check (`Reasoner.interrupt`; from any thread):

@@ -202,6 +202,27 @@ def test_the_queries_of_a_request_share_one_memory_budget(client, monkeypatch):
     assert ok.json() == cli_json("query", RULES, *queries, "--json", *cli_context_args(CONTEXT))
 
 
+def test_the_reasoners_are_dropped_when_the_process_holds_too_much_between_requests(monkeypatch):
+    # each request may grow the process by max_memory; what stays (memo tables, contexts' reasoners) may
+    # add up over requests: past HELD_BUDGETS budgets over the loaded program, the reasoners are dropped
+    # after the request, and the next one starts afresh with the same answers
+    import delp.budget as budget_module
+    from delp.cli.server import HELD_BUDGETS, Engine
+
+    if budget_module.resident_bytes is None:
+        pytest.skip("this platform does not tell the resident memory cheaply")
+    rss = [1000 * 2**20]
+    monkeypatch.setattr(budget_module, "resident_bytes", lambda: rss[0])
+    engine = Engine(ServerConfig(files=(RULES,), budget=Budget(max_memory_mb=100)))  # loaded at 1000 MiB
+    req = parse_request({"queries": ["choose(box1)"], "context": CONTEXT})
+    first = engine.answer(req)
+    base = engine.base
+    rss[0] += HELD_BUDGETS * 100 * 2**20  # exactly the allowance: kept
+    assert engine.answer(req) == first and engine.base is base and engine.trims == 0
+    rss[0] += 2**20  # one MiB more: dropped after this request
+    assert engine.answer(req) == first and engine.base is not base and engine.trims == 1
+
+
 def test_a_request_may_lower_the_budgets_but_never_raise_them():
     server = Budget(max_tree_nodes=100, seconds=10.0)
     assert clamp(server, {"max_tree_nodes": 5}).max_tree_nodes == 5
