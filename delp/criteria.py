@@ -16,7 +16,7 @@ not part of rule bodies here, so they never appear in activation sets.
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import Final, Protocol, final
 
 from .arguments import Arg
 from .budget import Meter
@@ -41,6 +41,26 @@ class Criterion(Protocol):
         """Take in what the ground program gained (demand-driven grounding)."""
 
 
+@final
+class _View:
+    """What the comparisons keep about one argument, in one record found by the argument's id (a list
+    index, not a dict lookup): its leaves (the body literals of its rules that none of its rules
+    concludes) and heads, the literals relevant to its conclusion (`GeneralizedSpecificity._relevant`),
+    its witness (`_witness`) and minimal non-trivial activation sets once computed, and which sets H
+    (their relevant part) activate it."""
+
+    __slots__ = ("leaves", "heads", "relevant", "witness", "witnessed", "minimal", "activated")
+
+    def __init__(self, leaves: tuple[int, ...], heads: frozenset[int], relevant: frozenset[int]) -> None:
+        self.leaves: Final = leaves
+        self.heads: Final = heads
+        self.relevant: Final = relevant
+        self.witness: frozenset[int] | None = None
+        self.witnessed = False
+        self.minimal: Family | None = None
+        self.activated: dict[frozenset[int], bool] = {}
+
+
 class GeneralizedSpecificity:
     name = "specificity"
     prune_trivial = True  # leave out strict rules that give trivial activations only (`activation_sets`)
@@ -51,18 +71,14 @@ class GeneralizedSpecificity:
         self.gp = gp
         self.meter = meter
         self.base = base
-        self._witnesses: dict[int, frozenset[int] | None] = {}
+        self._views: list[_View | None] = []  # by argument id: `_view`
         self._strict_only: Closure | None = None  # made on first use: `strict_only`
         self._strict_rules_for: dict[int, list[tuple[tuple[int, ...], None]]] = {}
         self._global: dict[int, Family] = {}  # families using Π_G only (valid where A plays no part)
-        self._nt: dict[int, Family] = {}
         # memos by pair of argument ids, as one int (`_pair`): no tuple and no boxed id per entry
         self._cache: dict[int, bool] = {}
         self._at_least: dict[int, bool] = {}
-        self._activates: dict[tuple[int, frozenset[int]], bool] = {}
-        self._shapes: dict[int, tuple[tuple[int, ...], frozenset[int]]] = {}
         self._ancestors: dict[int, frozenset[int]] = {}  # strict ancestors over Π_G (no facts)
-        self._relevance: dict[int, frozenset[int]] = {}  # per argument: see `_relevant`
         self._trivial: dict[tuple[int, frozenset[int]], bool] = {}  # (literal, relevant part of H)
         self.comparisons = 0
 
@@ -114,7 +130,8 @@ class GeneralizedSpecificity:
 
     def activation_sets(self, a: Arg) -> Family:
         """The ⊆-minimal non-trivial activation sets of ``a``."""
-        got = self._nt.get(a.id)
+        view = self._view(a)
+        got = view.minimal
         if got is not None:
             return got
         gp = self.gp
@@ -158,7 +175,7 @@ class GeneralizedSpecificity:
             if l not in affected:
                 self._global[l] = f
         out = tuple(h for h in map(flat, fam) if not self._trivially(h, a.conclusion))
-        self._nt[a.id] = out
+        view.minimal = out
         return out
 
     def _trivially(self, h: frozenset[int], lit: int) -> bool:
@@ -175,43 +192,56 @@ class GeneralizedSpecificity:
         return got
 
     def _activated(self, h: frozenset[int], a: Arg) -> bool:
+        view = self._view(a)
         # only the members of H from which Π_G ∪ A may lead to A's conclusion matter
-        h = h & self._relevant(a)
-        key = (a.id, h)
-        got = self._activates.get(key)
+        h = h & view.relevant
+        got = view.activated.get(h)
         if got is None:
-            got = self._activates[key] = self._activates_now(h, a)
+            got = view.activated[h] = self._activates_now(h, a, view)
+        return got
+
+    def _view(self, a: Arg) -> _View:
+        """The record of ``a`` (`_View`), made on first use."""
+        views = self._views
+        i = a.id
+        if i < len(views):
+            got = views[i]
+            if got is not None:
+                return got
+        else:
+            views.extend([None] * (i + 1 - len(views)))
+        rules = self.gp.rules
+        heads = frozenset(rules[r].head for r in a.rules)
+        leaves = tuple(dict.fromkeys(b for r in a.rules for b in rules[r].body if b not in heads))
+        got = views[i] = _View(leaves, heads, self._relevant(a))
         return got
 
     def _relevant(self, a: Arg) -> frozenset[int]:
         """The literals from which Π_G ∪ A may derive A's conclusion (the conclusion included): strict
         ancestors, walking also through A's own rules."""
-        got = self._relevance.get(a.id)
-        if got is None:
-            rules = self.gp.rules
-            heads: dict[int, list[int]] = {}
-            for rid in a.rules:
-                heads.setdefault(rules[rid].head, []).append(rid)
-            seen = set(self._strict_ancestors(a.conclusion))
-            todo = [l for l in heads if l in seen]
-            done: set[int] = set()
-            while todo:
-                l = todo.pop()
-                if l in done:
-                    continue
-                done.add(l)
-                for rid in heads.get(l, ()):
-                    for b in rules[rid].body:
-                        if b not in seen:
-                            new = self._strict_ancestors(b)
-                            seen |= new
-                            todo.extend(x for x in new if x in heads)
-                        elif b in heads:
-                            todo.append(b)
-            got = self._relevance[a.id] = frozenset(seen)
-        return got
+        rules = self.gp.rules
+        heads: dict[int, list[int]] = {}
+        for rid in a.rules:
+            heads.setdefault(rules[rid].head, []).append(rid)
+        seen = set(self._strict_ancestors(a.conclusion))
+        todo = [l for l in heads if l in seen]
+        done: set[int] = set()
+        while todo:
+            l = todo.pop()
+            if l in done:
+                continue
+            done.add(l)
+            for rid in heads.get(l, ()):
+                for b in rules[rid].body:
+                    if b not in seen:
+                        new = self._strict_ancestors(b)
+                        seen |= new
+                        todo.extend(x for x in new if x in heads)
+                    elif b in heads:
+                        todo.append(b)
+        return frozenset(seen)
 
-    def _activates_now(self, h: frozenset[int], a: Arg) -> bool:
+    def _activates_now(self, h: frozenset[int], a: Arg, view: _View) -> bool:
         """Does Π_G ∪ H ∪ A derive A's conclusion?  A shortcut before the exact closure: if A's rules
         conclude it and every body literal A takes from outside (its *leaves*) follows from Π_G ∪ H, every
         rule of A fires: yes.  (There is no cheap "no": H may hold an intermediate conclusion of A, so a
@@ -219,10 +249,9 @@ class GeneralizedSpecificity:
         c = a.conclusion
         if c in h:
             return True
-        leaves, heads = self._shape(a)
-        if c in heads:
+        if c in view.heads:
             closed = None
-            for b in leaves:
+            for b in view.leaves:
                 if b in h:
                     continue
                 if closed is None:
@@ -231,17 +260,7 @@ class GeneralizedSpecificity:
                     break
             else:
                 return True
-        return self.strict_only.derives(c, h, a.rules, self._relevant(a))
-
-    def _shape(self, a: Arg) -> tuple[tuple[int, ...], frozenset[int]]:
-        """A's leaves (body literals of its rules that none of its rules concludes) and its heads."""
-        got = self._shapes.get(a.id)
-        if got is None:
-            rules = self.gp.rules
-            heads = frozenset(rules[r].head for r in a.rules)
-            leaves = tuple(dict.fromkeys(b for r in a.rules for b in rules[r].body if b not in heads))
-            got = self._shapes[a.id] = (leaves, heads)
-        return got
+        return self.strict_only.derives(c, h, a.rules, view.relevant)
 
     def _strict_ancestors(self, l: int) -> frozenset[int]:
         got = self._ancestors.get(l)
@@ -272,18 +291,16 @@ class GeneralizedSpecificity:
         checked: None where Π_G derives the conclusion from them alone.  If the witness does not activate
         b, a ⪰ b is false at once — the usual outcome — and ``a``'s minimal activation sets are not
         computed for it."""
-        try:
-            return self._witnesses[a.id]
-        except KeyError:
-            pass
+        view = self._view(a)
+        if view.witnessed:
+            return view.witness
         got = None
         if self.base is not None and a.rules:
-            leaves, _ = self._shape(a)
-            rel = self._relevant(a)
-            h = frozenset(leaves).union(rel.intersection(self.base))
+            h = frozenset(view.leaves).union(view.relevant.intersection(self.base))
             if not self._trivially(h, a.conclusion):
                 got = h
-        self._witnesses[a.id] = got
+        view.witness = got
+        view.witnessed = True
         return got
 
     def better(self, a: Arg, b: Arg) -> bool:

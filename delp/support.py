@@ -96,20 +96,45 @@ def minimize(sets: Iterable, tick: Tick | None = None) -> Family:
     if len(sets) == 1:
         return (sets[0],)
     distinct = {flat(x) for x in sets}
-    if len(distinct) <= 1:
+    n = len(distinct)
+    if n <= 1:
         return tuple(distinct)
-    uniq = sorted(distinct, key=lambda s: (len(s), sorted(s)))
-    if not uniq[0]:
-        return (uniq[0],)  # the empty set is below every other
+    if n == 2:  # the most frequent case, without the general machinery
+        a, b = distinct
+        la, lb = len(a), len(b)
+        if la > lb or (la == lb and sorted(a) > sorted(b)):
+            a, b = b, a
+        # a comes first; b, no smaller, is not below a (they differ), so b is minimal unless a ⊆ b
+        return (a,) if a <= b else (a, b)
+    # sorted by (size, sorted members): no two distinct sets tie, so the sets themselves are never compared
+    keyed = sorted([(len(s), sorted(s), s) for s in distinct])
+    if not keyed[0][0]:
+        return (keyed[0][2],)  # the empty set is below every other
     out: list[frozenset[int]] = []
     # the minimal sets kept so far, by their least member: a kept m ⊆ s has its least member in s
     by_least: dict[int, list[frozenset[int]]] = {}
-    for k, s in enumerate(uniq):
+    for k, (size, members, s) in enumerate(keyed):
         if tick is not None and not k % TICK_SETS:
             tick(len(out))
-        if not any(m <= s for x in s for m in by_least.get(x, ())):
+        below = False  # is some kept set (none is larger) a subset of s?
+        if len(out) <= size:  # fewer kept sets than members: test them all
+            for m in out:
+                if m <= s:
+                    below = True
+                    break
+        else:  # only those whose least member is in s
+            for x in members:
+                ms = by_least.get(x)
+                if ms is not None:
+                    for m in ms:
+                        if m <= s:
+                            below = True
+                            break
+                    if below:
+                        break
+        if not below:
             out.append(s)
-            by_least.setdefault(min(s), []).append(s)
+            by_least.setdefault(members[0], []).append(s)
     return tuple(out)
 
 

@@ -83,8 +83,8 @@ def test_activation_shortcuts_agree_with_the_closure():
     mismatches = []
     orig = C.GeneralizedSpecificity._activates_now
 
-    def checked(self, h, a):
-        got = orig(self, h, a)
+    def checked(self, h, a, view):
+        got = orig(self, h, a, view)
         exact = a.conclusion in h or a.conclusion in self.strict_only.extend(h, a.rules)
         if got != exact:
             mismatches.append((sorted(h), a.id))
