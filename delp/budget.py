@@ -248,13 +248,31 @@ def no_cyclic_gc() -> Iterator[None]:
     counting frees; the cyclic collector, triggered by allocation counts, would scan them over and over —
     about 40% of a large grounding.  It is switched back on (if it was on) when the call ends.
 
+    When it ends, what the call allocated and kept is moved to the oldest generation unexamined
+    (`_promote`), so that it is not scanned by the young collections that follow.
+
     Public: wrap a batch of queries in it (``with delp.no_cyclic_gc(): ...``) to keep the collector off
-    between them too — otherwise it runs after each query over everything the reasoner holds.  The engine
-    leaves no cyclic garbage (a dropped `Reasoner` is freed by reference counting)."""
+    between them too.  The engine leaves no cyclic garbage (a dropped `Reasoner` is freed by reference
+    counting)."""
     was = gc.isenabled()
     gc.disable()
     try:
         yield
     finally:
         if was:
+            _promote()
             gc.enable()
+
+
+def _promote() -> None:
+    """Move every object the collector tracks into its oldest generation, without a collection:
+    ``gc.freeze()`` then ``gc.unfreeze()``, two list splices that also reset the young generation's count.
+    Without it, the first allocation after the call would run a young collection over everything the call
+    allocated and kept (a reasoner's memo tables: about a tenth of a small query's work), and later ones
+    would scan the same objects again on their way to the oldest generation.  Those objects live as long
+    as their reasoner, and the engine makes no reference cycles; cyclic garbage of the caller's that was
+    young is then found by the next full collection.  Skipped if the process froze objects itself
+    (``gc.freeze()`` before forking): ``unfreeze`` would thaw them."""
+    if not gc.get_freeze_count():
+        gc.freeze()
+        gc.unfreeze()

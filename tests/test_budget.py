@@ -161,3 +161,53 @@ def test_an_interrupt_between_the_queries_of_a_batch_stops_the_next():
             r.query("choose(box1)")
     r.interrupt()  # outside a batch: cleared when the next query starts, as before
     assert r.query("choose(box1)").status.value == "UNDECIDED"
+
+
+def test_after_a_query_what_it_kept_is_not_left_to_the_young_collections():
+    # no_cyclic_gc's end moves what the call allocated and kept to the oldest generation (`_promote`) and
+    # resets the young generation's count: loading and answering run no collection at all, where the
+    # first allocation after each call would otherwise start a young collection over everything it kept
+    import gc
+
+    from delp import no_cyclic_gc
+
+    assert gc.isenabled()
+    prog = Program.from_files([PROGRAMS / "paper" / "example2.delp"])
+    gc.collect()
+    runs: list[int] = []
+
+    def seen(phase: str, info: dict) -> None:
+        if phase == "start":
+            runs.append(info["generation"])
+
+    gc.callbacks.append(seen)
+    try:
+        r = Reasoner(prog)
+        r.query("choose(box2)")
+    finally:
+        gc.callbacks.remove(seen)
+    assert runs == []
+    # and nothing is lost to the collector: a cycle made inside the pause is found by a full collection
+    with no_cyclic_gc():
+        a: list = []
+        a.append(a)
+        del a
+    assert gc.collect() >= 1
+
+
+def test_objects_the_process_froze_stay_frozen():
+    # a process that froze its objects (gc.freeze() before forking) keeps them frozen across queries:
+    # the promotion would thaw them, so it is skipped
+    import gc
+
+    keep = [[] for _ in range(10)]
+    gc.freeze()
+    try:
+        frozen = gc.get_freeze_count()
+        assert frozen > 0
+        r = Reasoner(Program.from_files([PROGRAMS / "paper" / "example2.delp"]))
+        r.query("choose(box2)")
+        assert gc.get_freeze_count() >= frozen
+    finally:
+        gc.unfreeze()
+    assert keep
