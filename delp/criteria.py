@@ -72,6 +72,7 @@ class GeneralizedSpecificity:
         self.meter = meter
         self.base = base
         self._views: list[_View | None] = []  # by argument id: `_view`
+        self._leaves: dict[int, Family] = {}  # `_leaf`, made once per literal
         self._strict_only: Closure | None = None  # made on first use: `strict_only`
         self._strict_rules_for: dict[int, list[tuple[tuple[int, ...], None]]] = {}
         self._global: dict[int, Family] = {}  # families using Π_G only (valid where A plays no part)
@@ -106,7 +107,10 @@ class GeneralizedSpecificity:
 
     # --- activation sets --------------------------------------------------------------------------
     def _leaf(self, l: int) -> Family:
-        return (frozenset((l,)),) if l in self.gp.derivable else ()
+        got = self._leaves.get(l)
+        if got is None:
+            got = self._leaves[l] = (frozenset((l,)),) if l in self.gp.derivable else ()
+        return got
 
     def _affected(self, a: Arg) -> set[int]:
         """Literals whose activation families may depend on A's rules: forward-reachable from A's heads."""

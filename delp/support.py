@@ -251,12 +251,14 @@ def _settle(comp, rules_for, leaf, known, accept, on_candidates, settled, tick=N
                     if not ok:
                         continue
                     extra = frozenset((tok,)) if tok is not None else _EMPTY
+                    n = 1
+                    for f in fams:
+                        n *= len(f)
                     if on_candidates is not None:
-                        n = 1
-                        for f in fams:
-                            n *= len(f)
                         on_candidates(n)
-                    for k, combo in enumerate(product(*fams)):
+                    # one support for each body literal (the usual case): one combination, no product
+                    combos = (tuple([f[0] for f in fams]),) if n == 1 else product(*fams)
+                    for k, combo in enumerate(combos):
                         if on_candidates is not None and k and not k & 255:
                             on_candidates(0)  # lets a time budget interrupt a long product
                         if not combo:
