@@ -291,6 +291,11 @@ class Dialectic:
         self._concordant_with: dict[tuple[frozenset[int], int], bool] = {}  # (rule sets of a side, argument)
         self._side_closure: dict[frozenset[int], frozenset[int]] = {}  # rule sets of a side -> its closure
         self._cert_fails: dict[int, int] = {}  # argument -> certificates that failed for it
+        # after a certificate outgrew CERTIFY_LIMIT, none is tried before the query has visited
+        # ``_cert_wait`` tree nodes, a wait that doubles at each such failure (`_outgrown`)
+        self._cert_wait = 0
+        self._cert_step = 1
+        self.outgrown = 0  # certificates that outgrew CERTIFY_LIMIT, over all queries
         # the `Twins` of the plain query being answered (set by the reasoner; None otherwise): orbits of
         # defeaters under the symmetries that fix the query and the line (`_orbit`), and attacker counts
         # read off an orbit (`_n_attackers`)
@@ -370,8 +375,11 @@ class Dialectic:
 
     # --- trees ----------------------------------------------------------------------------------
     def begin_query(self) -> None:
-        """A new query starts: forget the pruned subtrees shown so far (see ``_shown``)."""
+        """A new query starts: forget the pruned subtrees shown so far (see ``_shown``), and the wait
+        before the next certificate (`_outgrown`)."""
         self._shown.clear()
+        self._cert_wait = 0
+        self._cert_step = 1
 
     def tree(self, root: Arg, full: bool = False, certify: bool = False) -> Node:
         """The dialectical tree of ``root``, marked; pruned unless ``full``.  With ``certify`` (pruned trees
@@ -558,6 +566,8 @@ class Dialectic:
         # with certificates: a defeater shown undefeated by one (`_certificate`) settles the node too —
         # tried where the depth-first search would branch widely, not where it is cheap anyway
         for at, d, side, ckey, nref in candidates:
+            if self.meter.tree_nodes < self._cert_wait:
+                break  # a certificate outgrew its limit just now (`_outgrown`)
             a = d.attacker
             if self._cert_fails.get(a.id, 0) >= CERTIFY_ATTEMPTS:
                 continue
@@ -599,7 +609,19 @@ class Dialectic:
         `CERTIFY_WIDE` attackers or more, or once the query's search has visited `CERTIFY_AFTER` nodes: a
         small tree is cheaper to explore than to certify (a certificate classifies every defeater of its
         members)."""
+        if self.meter.tree_nodes < self._cert_wait:
+            return False
         return self.meter.tree_nodes >= CERTIFY_AFTER or (type(seq) is _Lazy and len(seq.groups) >= CERTIFY_WIDE)
+
+    def _outgrown(self) -> None:
+        """A certificate outgrew `CERTIFY_LIMIT`.  One tried at the next node would most likely outgrow it
+        too — on a long line each node's certificate holds the whole rest of the line, so that trying one
+        at every node cost |line| × CERTIFY_LIMIT classifications: levels(1600) took 14 s plain against
+        1.7 s with its tree shown.  So the search visits 1, 2, 4, ... more nodes before the next attempt:
+        O(log |line|) attempts that fail so.  (Certificates only shortcut the search: no mark changes.)"""
+        self.outgrown += 1
+        self._cert_wait = self.meter.tree_nodes + self._cert_step
+        self._cert_step *= 2
 
     def _certificate(self, top: Arg, line: list[Arg], top_blocking: bool, ours: frozenset[int]) -> bool:
         """Is the node of ``top``, last in ``line``, undefeated — shown by a reply strategy instead of by
@@ -661,6 +683,7 @@ class Dialectic:
                 rule_sets.add(reply.rule_set)
                 ours_rules |= reply.rules
                 if len(members) > CERTIFY_LIMIT:
+                    self._outgrown()
                     return False
         every = [*line, *members[1:], *opponents.values()]
         for r in members[1:]:

@@ -217,3 +217,28 @@ def test_the_lazy_proper_defeaters_are_exactly_the_proper_defeaters(case):
         proper = [x.attacker.id for x in d.defeaters(a) if x.kind is DefeatKind.PROPER]
         lazy = [x.id for x in d._proper_attackers(a)]
         assert sorted(lazy) == sorted(proper) and len(set(lazy)) == len(lazy)
+
+
+def test_certificates_that_outgrow_their_limit_are_tried_ever_more_rarely():
+    # levels(1400) under priorities: ~a(i) -< a(i+1) beats a(i) -< true (q(i) > p(i)), and a(n+1) has no
+    # rule, so the only line for a0 is [a0, ~a0, ~a1, ..., ~a(n-1)]: n + 1 arguments, its last one
+    # undefeated, so that a0 is warranted for even n (the marks alternate up the line; the explained search,
+    # which uses no certificate, agrees).  A certificate tried at a node of that line holds the whole rest
+    # of it, more than CERTIFY_LIMIT replies until the search is deep enough; trying one at every node cost
+    # |line| x CERTIFY_LIMIT classifications (5.8 s plain against 1.4 s explained, compiled).  After each
+    # such failure the search now visits 1, 2, 4, ... nodes before the next attempt: O(log |line|) of them.
+    from delp import Program, Reasoner, Status
+    from delp.dialectic import CERTIFY_LIMIT
+
+    n = 1400
+    lines = []
+    for i in range(n + 1):
+        lines += [f"@p{i} a{i} -< true.", f"@q{i} ~a{i} -< a{i + 1}.", f"@q{i} > @p{i}."]
+    text = "\n".join(lines)
+    assert n > CERTIFY_LIMIT + 128  # longer than a certificate may be where certificates start (128 nodes)
+    plain = Reasoner(Program.from_text(text), "priorities")
+    got = plain.query("a0")
+    shown = Reasoner(Program.from_text(text), "priorities").query("a0", explain=True)
+    assert got.status == shown.status == Status.YES
+    assert 1 <= plain.dialectic.outgrown <= (n + 1).bit_length()
+    assert plain.stats()["tree_nodes"] < n  # and the search did not walk the whole line instead
