@@ -8,7 +8,7 @@ No rich and no click here: this module is meant to serve the same documents over
 from __future__ import annotations
 
 import json
-from typing import Any, Mapping, Sequence
+from typing import Any, Callable, Mapping, Sequence
 
 from delp import Answer, Argument, GroundRule, Literal, TreeNode
 
@@ -61,7 +61,13 @@ def _point(j: dict, attacker: Argument, attacked: Argument, target: Argument) ->
     return j
 
 
-def tree_json(root: TreeNode, namer: Namer, *, not_defeaters: NotDefeaters | None = None) -> dict:
+TICK_ITEMS = 1024  # tree nodes or arguments put in a document between two calls of its ``tick``
+
+
+def tree_json(root: TreeNode, namer: Namer, *, not_defeaters: NotDefeaters | None = None,
+              tick: Callable[[], None] | None = None) -> dict:
+    """The tree as plain data.  ``tick()`` is called every `TICK_ITEMS` nodes, so that a budget (the
+    server's request budget: time, memory) bounds a large document while it is built."""
     def node(n: TreeNode, parent: TreeNode | None) -> dict:
         j: dict = {
             "argument": namer.name(n.argument),
@@ -104,12 +110,16 @@ def tree_json(root: TreeNode, namer: Namer, *, not_defeaters: NotDefeaters | Non
 
     out = node(root, None)
     stack = [(root, out)]
+    made = 0
     while stack:
         n, j = stack.pop()
         for c in n.children:
             cj = node(c, n)
             j["children"].append(cj)
             stack.append((c, cj))
+            made += 1
+            if tick is not None and not made % TICK_ITEMS:
+                tick()
     return out
 
 
@@ -120,6 +130,7 @@ def answer_json(
     *,
     not_defeaters: NotDefeaters | None = None,
     ascii_only: bool = False,
+    tick: Callable[[], None] | None = None,
 ) -> dict:
     if explain:
         namer.visit_answer(ans, rejected=True, not_defeaters=not_defeaters)
@@ -135,12 +146,18 @@ def answer_json(
         d["full"] = ans.full
         d["arguments"] = [namer.name(a) for a in ans.arguments]
         d["complement_arguments"] = [namer.name(a) for a in ans.complement_arguments]
-        d["trees"] = [tree_json(t, namer, not_defeaters=not_defeaters) for t in ans.trees]
+        d["trees"] = [tree_json(t, namer, not_defeaters=not_defeaters, tick=tick) for t in ans.trees]
     return d
 
 
-def arguments_table_json(namer: Namer, *, derivation: bool = False, fact_labels: FactLabels | None = None) -> list[dict]:
-    return [argument_json(a, namer, derivation=derivation, fact_labels=fact_labels) for a in list(namer.names)]
+def arguments_table_json(namer: Namer, *, derivation: bool = False, fact_labels: FactLabels | None = None,
+                         tick: Callable[[], None] | None = None) -> list[dict]:
+    out = []
+    for k, a in enumerate(list(namer.names)):
+        if tick is not None and k and not k % TICK_ITEMS:
+            tick()
+        out.append(argument_json(a, namer, derivation=derivation, fact_labels=fact_labels))
+    return out
 
 
 def dumps(doc: dict) -> str:
@@ -237,14 +254,15 @@ def results_document(
     fact_labels: FactLabels | None = None,
     context: dict | None = None,
     unlisted: Mapping | None = None,
+    tick: Callable[[], None] | None = None,
 ) -> dict:
     """The `delp query --format json` document, as plain data: ``results`` (from `answer_json`, or a query's
     ``instances``), the ``context`` report when a context was given, and the table of every argument
-    named so far."""
+    named so far (``tick``: as for `tree_json`)."""
     doc: dict = {"schema": JSON_SCHEMA_VERSION, "results": list(results)}
     if context is not None:
         doc["context"] = context
-    doc["arguments"] = arguments_table_json(namer, derivation=derivation, fact_labels=fact_labels)
+    doc["arguments"] = arguments_table_json(namer, derivation=derivation, fact_labels=fact_labels, tick=tick)
     return doc
 
 
@@ -269,23 +287,26 @@ def query_document(
     fact_labels: FactLabels | None = None,
     context: dict | None = None,
     unlisted: Mapping | None = None,
+    tick: Callable[[], None] | None = None,
 ) -> dict:
     """The whole `delp query --format json` document, as plain data, from the answers of each query:
     ``(text, None, [answer])`` for a ground query, ``(text, literal, answers)`` for a query with variables
     (its ground instances).  ``context`` (`delp.context.describe`) is added as a top-level ``context``
     object when given.  ``unlisted`` (query literal -> (count, status)): the instances a query with
     variables did not list, each with no argument on either side — an ``unlisted`` object of the query,
-    and counted in its ``summary``.  `delp query --json` and `delp serve` both build their documents here."""
+    and counted in its ``summary``.  `delp query --json` and `delp serve` both build their documents here.
+    ``tick()`` is called as the document grows (`tree_json`): the server passes its request's budget check,
+    so that a large explanation is bounded by the request's time and memory while it is built."""
     if explain:
         namer.visit_answers([a for _, _, ans in results for a in ans], rejected=True, not_defeaters=not_defeaters)
     out: list[dict] = []
     for _text, lit, answers in results:
         if lit is None:
-            out.append(answer_json(answers[0], namer, explain, not_defeaters=not_defeaters))
+            out.append(answer_json(answers[0], namer, explain, not_defeaters=not_defeaters, tick=tick))
         else:
             entry: dict = {
                 "query": str(lit),
-                "instances": [answer_json(a, namer, explain, not_defeaters=not_defeaters) for a in answers],
+                "instances": [answer_json(a, namer, explain, not_defeaters=not_defeaters, tick=tick) for a in answers],
                 "summary": summary_json(answers),
             }
             more = unlisted.get(lit) if unlisted else None
@@ -294,7 +315,7 @@ def query_document(
                 entry["summary"][status.value] += count
                 entry["unlisted"] = {"count": count, "answer": status.value}
             out.append(entry)
-    return results_document(out, namer, derivation=derivation, fact_labels=fact_labels, context=context)
+    return results_document(out, namer, derivation=derivation, fact_labels=fact_labels, context=context, tick=tick)
 
 
 def results_json(

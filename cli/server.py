@@ -271,13 +271,14 @@ class Engine:
                 unlisted: Unlisted = {}
                 # the request's queries share one time and one memory budget (`Reasoner.batch`): a
                 # thousand queries of a minute each are not a request of a minute, and the answers a
-                # request holds count against its memory until it is answered
+                # request holds count against its memory until it is answered — its document too, checked
+                # as it is built (an explanation of large trees is many times their size)
                 with view.batch():
                     results = answer_queries(view, req.queries, full=req.full, trees=req.explain,
                                              all_instances=req.all, unlisted=unlisted)
                     nd = view.non_defeaters_in([a for _, _, ans in results for a in ans]) if req.explain else None
-                return query_document(results, _namer(), req.explain, not_defeaters=nd, context=report,
-                                      unlisted=unlisted)
+                    return query_document(results, _namer(), req.explain, not_defeaters=nd, context=report,
+                                          unlisted=unlisted, tick=view.meter.tick_time)
             except Interrupted:
                 self._forget()
                 raise

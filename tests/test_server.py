@@ -223,6 +223,52 @@ def test_the_reasoners_are_dropped_when_the_process_holds_too_much_between_reque
     assert engine.answer(req) == first and engine.base is not base and engine.trims == 1
 
 
+def test_a_request_s_document_counts_against_its_memory_budget(monkeypatch, tmp_path):
+    # an explanation's document is many times the size of its trees, and it is built after the answers:
+    # it is built inside the request's batch, and its memory is checked as it grows (`query_document`'s
+    # ``tick``).  Here the resident memory seems to jump by 200 MiB once the answers are in, as the
+    # document of a 1,101-node tree is built, over the request's 100 MiB: the request is refused (503).
+    # (levels(1100) under priorities: the one line [a0, ~a0, ~a1, ..., ~a1099].)
+    import math
+
+    import delp.budget as budget_module
+    import delp.cli.server as server_module
+    from delp import BudgetExceeded
+    from delp.cli.server import Engine, QueryRequest
+
+    if budget_module.resident_bytes is None:
+        pytest.skip("this platform does not tell the resident memory cheaply")
+    rss = [1000 * 2**20]
+    monkeypatch.setattr(budget_module, "resident_bytes", lambda: rss[0])
+    now = [0.0]
+
+    def clock() -> float:  # 10 ms per reading: every check of the budgets reads the memory too
+        now[0] += 0.01
+        return now[0]
+
+    monkeypatch.setattr(time, "monotonic", clock)
+    lines = []
+    for i in range(1101):
+        lines += [f"@p{i} a{i} -< true.", f"@q{i} ~a{i} -< a{i + 1}.", f"@q{i} > @p{i}."]
+    prog = tmp_path / "levels.delp"
+    prog.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    budget = Budget(max_memory_mb=100, seconds=math.inf)
+    engine = Engine(ServerConfig(files=(str(prog),), criterion="priorities", budget=budget))
+    req = QueryRequest(("a0",), explain=True)
+    # the line has 1,101 arguments and ends in an undefeated leaf: the marks alternate up to a0, U
+    assert engine.answer(req)["results"][0]["answer"] == "YES"
+    built = server_module.query_document
+
+    def after_answering(*args, **kwargs):
+        rss[0] += 200 * 2**20
+        return built(*args, **kwargs)
+
+    monkeypatch.setattr(server_module, "query_document", after_answering)
+    with pytest.raises(BudgetExceeded) as e:
+        engine.answer(req)
+    assert "one batch of queries" in str(e.value) and e.value.limit == 100
+
+
 def test_a_request_may_lower_the_budgets_but_never_raise_them():
     server = Budget(max_tree_nodes=100, seconds=10.0)
     assert clamp(server, {"max_tree_nodes": 5}).max_tree_nodes == 5
