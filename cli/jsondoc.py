@@ -61,12 +61,12 @@ def _point(j: dict, attacker: Argument, attacked: Argument, target: Argument) ->
     return j
 
 
-TICK_ITEMS = 1024  # tree nodes or arguments put in a document between two calls of its ``tick``
+_TICK_ITEMS = 1024  # tree nodes or arguments put in a document between two calls of its ``tick``
 
 
 def tree_json(root: TreeNode, namer: Namer, *, not_defeaters: NotDefeaters | None = None,
               tick: Callable[[], None] | None = None) -> dict:
-    """The tree as plain data.  ``tick()`` is called every `TICK_ITEMS` nodes, so that a budget (the
+    """The tree as plain data.  ``tick()`` is called every `_TICK_ITEMS` nodes, so that a budget (the
     server's request budget: time, memory) bounds a large document while it is built."""
     def node(n: TreeNode, parent: TreeNode | None) -> dict:
         j: dict = {
@@ -118,7 +118,7 @@ def tree_json(root: TreeNode, namer: Namer, *, not_defeaters: NotDefeaters | Non
             j["children"].append(cj)
             stack.append((c, cj))
             made += 1
-            if tick is not None and not made % TICK_ITEMS:
+            if tick is not None and not made % _TICK_ITEMS:
                 tick()
     return out
 
@@ -154,7 +154,7 @@ def arguments_table_json(namer: Namer, *, derivation: bool = False, fact_labels:
                          tick: Callable[[], None] | None = None) -> list[dict]:
     out = []
     for k, a in enumerate(list(namer.names)):
-        if tick is not None and k and not k % TICK_ITEMS:
+        if tick is not None and k and not k % _TICK_ITEMS:
             tick()
         out.append(argument_json(a, namer, derivation=derivation, fact_labels=fact_labels))
     return out
