@@ -98,9 +98,7 @@ class Meter:
             self.interrupted = False
             self.deadline = now + self.budget.seconds
             if measured:
-                self.memory_base = resident_bytes()  # type: ignore[misc]  # measured: known
-                self._memory_cap = self.budget.max_memory_mb * 1024 * 1024
-                self._next_memory = now + MEMORY_CHECK_SECONDS
+                self._measure_from(resident_bytes(), now)  # type: ignore[misc]  # measured: known
             return
         if self.interrupted:  # an interrupt between two queries of a batch stops the batch
             raise Interrupted()
@@ -108,9 +106,7 @@ class Meter:
             raise self._out_of_time()
         self.deadline = self._batch_deadline
         if measured and self._batch_memory >= 0:
-            self.memory_base = self._batch_memory
-            self._memory_cap = self.budget.max_memory_mb * 1024 * 1024
-            self._next_memory = now + MEMORY_CHECK_SECONDS
+            self._measure_from(self._batch_memory, now)
             self._check_memory(resident_bytes())  # type: ignore[misc]  # measured: known
 
     def stop_query(self) -> None:
@@ -136,9 +132,7 @@ class Meter:
             self._batch_deadline = now + self.budget.seconds
             if resident_bytes is not None and self.budget.max_memory_mb != float("inf"):
                 self._batch_memory = resident_bytes()
-                self.memory_base = self._batch_memory
-                self._memory_cap = self.budget.max_memory_mb * 1024 * 1024
-                self._next_memory = now + MEMORY_CHECK_SECONDS
+                self._measure_from(self._batch_memory, now)
             self.deadline = self._batch_deadline
         self._batches += 1
 
@@ -149,6 +143,12 @@ class Meter:
             self._batch_memory = -1
             self.deadline = float("inf")
             self._next_memory = float("inf")
+
+    def _measure_from(self, base: int, now: float) -> None:
+        """Measure the memory budget from ``base`` resident bytes, read first at the next check."""
+        self.memory_base = base
+        self._memory_cap = self.budget.max_memory_mb * 1024 * 1024
+        self._next_memory = now + MEMORY_CHECK_SECONDS
 
     def _out_of_time(self) -> BudgetExceeded:
         if self._batches:

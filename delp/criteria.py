@@ -72,7 +72,7 @@ class GeneralizedSpecificity:
         self.meter = meter
         self.base = base
         self._views: list[_View | None] = []  # by argument id: `_view`
-        self._leaves: dict[int, Family] = {}  # `_leaf`, made once per literal
+        self._leaves: dict[int, Family] = {}  # `_leaf` of the literals of F, made once each
         self._strict_only: Closure | None = None  # made on first use: `strict_only`
         self._strict_rules_for: dict[int, list[tuple[tuple[int, ...], None]]] = {}
         self._global: dict[int, Family] = {}  # families using Π_G only (valid where A plays no part)
@@ -109,7 +109,9 @@ class GeneralizedSpecificity:
     def _leaf(self, l: int) -> Family:
         got = self._leaves.get(l)
         if got is None:
-            got = self._leaves[l] = (frozenset((l,)),) if l in self.gp.derivable else ()
+            if l not in self.gp.derivable:  # not kept: F grows with demand-driven grounding
+                return ()
+            got = self._leaves[l] = (frozenset((l,)),)
         return got
 
     def _affected(self, a: Arg) -> set[int]:
